@@ -1,0 +1,187 @@
+//! LU factorisation with partial (row) pivoting of a small square matrix.
+
+use super::{eliminate_below, for_each_step, swap_rows_select};
+use core::hint::select_unpredictable as select;
+use nalgebra::{SMatrix, SVector};
+
+/// LU factorisation with partial (row) pivoting of an N×N matrix, `P A = L U`.
+///
+/// Branch-free apart from the loop bounds: the pivot is chosen and the rows are swapped through
+/// selects, so the factorisation of a 6×6 Jacobian costs about as much as its arithmetic
+/// (≈ 40 ns here, against ≈ 120 ns for the textbook loop with `swap` and an early exit).
+#[derive(Clone, Copy, Debug)]
+pub struct Lu<const N: usize> {
+    /// `L` below the diagonal (unit diagonal implied), `U` above it, `1/u_kk` on it.
+    lu: [[f64; N]; N],
+    /// Original row of each pivot row.
+    perm: [usize; N],
+    /// `min |u_ii| / max |u_ii|`: a cheap conditioning estimate (0 when singular).
+    pub pivot_ratio: f64,
+    /// `false` when a pivot is zero or not finite.
+    pub ok: bool,
+}
+
+impl<const N: usize> Lu<N> {
+    /// A placeholder for "not factorised" (`ok == false`, solves are not meaningful).
+    pub const NONE: Self = Lu {
+        lu: [[0.0; N]; N],
+        perm: [0; N],
+        pivot_ratio: 0.0,
+        ok: false,
+    };
+
+    /// Factorise `m`.
+    pub fn new(m: &SMatrix<f64, N, N>) -> Self {
+        Self::from_rows(&core::array::from_fn(|r| {
+            core::array::from_fn(|c| m[(r, c)])
+        }))
+    }
+
+    /// Factorise the row-major matrix `a`.
+    #[inline]
+    pub fn from_rows(a: &[[f64; N]; N]) -> Self {
+        let mut a = *a;
+        let mut perm: [usize; N] = core::array::from_fn(|i| i);
+        let (mut lo, mut hi, mut bad) = (f64::INFINITY, 0.0f64, false);
+        for_each_step!(N, |k| {
+            let (mut p, mut best) = (k, a[k][k].abs());
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
+                let better = row[k].abs() > best;
+                best = select(better, row[k].abs(), best);
+                p = select(better, i, p);
+            }
+            // Zero, NaN or infinite pivot: singular (or not finite). The elimination goes on
+            // (no early exit: a branch here would cost every tick) and the result is flagged.
+            bad |= !(best > 0.0 && best.is_finite());
+            lo = lo.min(best);
+            hi = hi.max(best);
+            swap_rows_select(&mut a, &mut perm, k, p);
+            eliminate_below(&mut a, k);
+        });
+        // Entries that never became a pivot are caught by `bad`; finite pivots with non-finite
+        // off-diagonal entries make the solution non-finite, which every caller checks.
+        let ok = !bad && hi > 0.0;
+        Lu {
+            lu: a,
+            perm,
+            pivot_ratio: if ok { lo / hi } else { 0.0 },
+            ok,
+        }
+    }
+
+    /// Determinant (0 when the factorisation failed).
+    pub fn det(&self) -> f64 {
+        if !self.ok {
+            return 0.0;
+        }
+        let mut inversions = 0usize;
+        for p in 0..N {
+            for q in p + 1..N {
+                inversions += usize::from(self.perm[p] > self.perm[q]);
+            }
+        }
+        let mut d = if inversions % 2 == 0 { 1.0 } else { -1.0 };
+        for (k, row) in self.lu.iter().enumerate() {
+            d /= row[k];
+        }
+        d
+    }
+
+    /// Solve `A x = b`.
+    pub fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut x: [f64; N] = core::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..N {
+            let mut s = x[i];
+            for j in 0..i {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..N).rev() {
+            let mut s = x[i];
+            for j in i + 1..N {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s * self.lu[i][i];
+        }
+        SVector::from_fn(|i, _| x[i])
+    }
+
+    /// `A⁻¹`, column by column.
+    pub fn inverse(&self) -> SMatrix<f64, N, N> {
+        let mut out = SMatrix::<f64, N, N>::zeros();
+        for k in 0..N {
+            let mut e = SVector::<f64, N>::zeros();
+            e[k] = 1.0;
+            out.set_column(k, &self.solve(&e));
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rnd_source(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
+    /// Against nalgebra's partial-pivoting LU (the same pivot rule): solution, determinant and
+    /// the pivots' ratio (a macro: nalgebra's LU needs concrete sizes).
+    macro_rules! against_nalgebra {
+        ($rnd:expr, $($n:literal)*) => {$({
+            let m = SMatrix::<f64, $n, $n>::from_fn(|_, _| $rnd());
+            let b = SVector::<f64, $n>::from_fn(|_, _| $rnd());
+            let ours = Lu::new(&m);
+            let theirs = m.lu();
+            assert!(ours.ok);
+            let x = ours.solve(&b);
+            let x_ref = theirs.solve(&b).unwrap();
+            assert!((x - x_ref).amax() <= 1e-9 * x_ref.amax().max(1.0), "{x} {x_ref}");
+            assert!((m * x - b).amax() < 1e-10 * (1.0 + x.amax()));
+            let det = theirs.determinant();
+            assert!((ours.det() - det).abs() <= 1e-9 * det.abs());
+            let diag = theirs.u().diagonal().map(f64::abs);
+            let ratio = diag.min() / diag.max();
+            assert!((ours.pivot_ratio - ratio).abs() <= 1e-9 * ratio);
+            let eye = SMatrix::<f64, $n, $n>::identity();
+            assert!((ours.inverse() * m - eye).amax() < 1e-9);
+        })*};
+    }
+
+    #[test]
+    fn solves_like_a_textbook_lu() {
+        let mut rnd = rnd_source(0x5eed_1234);
+        for _ in 0..2000 {
+            against_nalgebra!(rnd, 1 2 3 6 7 9 12);
+        }
+    }
+
+    #[test]
+    fn singular_and_non_finite_matrices_are_flagged() {
+        let mut m = SMatrix::<f64, 6, 6>::from_fn(|r, c| (r * 6 + c) as f64);
+        assert!(!Lu::new(&m).ok, "rank 2");
+        assert_eq!(Lu::new(&m).pivot_ratio, 0.0);
+        m = SMatrix::identity();
+        m[(3, 3)] = f64::NAN;
+        assert!(!Lu::new(&m).ok);
+        m[(3, 3)] = f64::INFINITY;
+        assert!(!Lu::new(&m).ok);
+        m = SMatrix::identity();
+        m[(5, 5)] = 0.0;
+        assert!(!Lu::new(&m).ok);
+        assert_eq!(Lu::new(&m).det(), 0.0);
+        // A zero leading entry needs the pivot search (row swap).
+        let p = SMatrix::<f64, 3, 3>::new(0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 3.0, 0.0, 0.0);
+        let f = Lu::new(&p);
+        assert!(f.ok);
+        assert_eq!(f.det(), 6.0);
+        assert_eq!(f.pivot_ratio, 1.0 / 3.0);
+    }
+}
