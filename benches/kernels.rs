@@ -92,11 +92,13 @@ fn tick_benches<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     label: &str,
     form: &str,
-    ring: &[TickInputs<N1, N2, N12, M, NR>],
+    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
 ) where
     P: PairConsts,
     A1: Arm<N1>,
@@ -110,7 +112,7 @@ fn tick_benches<
     let mut scratch = PartScratch::default();
     g.bench_function(label, |b| {
         cycle(b, ring, |s| {
-            call_tick_part::<P, A1, A2, N1, N2, N12, M, NR>(part, s, &mut scratch)
+            call_tick_part::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(part, s, &mut scratch)
         })
     });
 }
@@ -125,17 +127,20 @@ fn bench_pair<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     c: &mut Criterion,
     name: &str,
-    _chain: PhantomData<ClosedChain<P, A1, A2, N1, N2, N12, M, NR>>,
+    _chain: PhantomData<ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>>,
 ) where
     P: PairConsts,
     A1: Arm<N1>,
     A2: Arm<N2>,
 {
     let states = closed_state_ring(P::MODEL_REF, RING, SEED).expect("closure-consistent states");
-    let ring = tick_inputs::<P, A1, A2, N1, N2, N12, M, NR>(&states).expect("non-fatal ticks");
+    let ring =
+        tick_inputs::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(&states).expect("non-fatal ticks");
     arm_benches::<A1, RefArm<P, 0>, N1, _>(c, &format!("{name}/arm1"), &ring, |s| {
         (&s.q1, &s.qd1, &s.qdd1)
     });
@@ -146,8 +151,8 @@ fn bench_pair<
     }
     for form in ["track_tick", "tick", "paper_tick"] {
         let mut g = c.benchmark_group(format!("{name}/{form}"));
-        tick_benches::<P, A1, A2, N1, N2, N12, M, NR>(&mut g, "generated", form, &ring);
-        tick_benches::<P, RefArm<P, 0>, RefArm<P, 1>, N1, N2, N12, M, NR>(
+        tick_benches::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(&mut g, "generated", form, &ring);
+        tick_benches::<P, RefArm<P, 0>, RefArm<P, 1>, N1, N2, N12, M, NR, K1, K2>(
             &mut g,
             "reference",
             form,

@@ -57,6 +57,8 @@ macro_rules! pair_tests {
                 N12,
                 M,
                 NR,
+                { N1 - M },
+                { N2 - M },
             >;
 
             fn run<const K: usize>() {

@@ -461,16 +461,7 @@ macro_rules! pair_tests {
                 }
             }
 
-            type Sim = coopdyn_runtime::sim::Simulator<
-                generated::Kernels,
-                generated::arm1::Kernels,
-                generated::arm2::Kernels,
-                N1,
-                N2,
-                N12,
-                M,
-                NR,
-            >;
+            type Sim = generated::Simulator;
 
             /// The simulator under bad input: a non-finite start state, a controller writing
             /// NaN, huge torques. The plant status says so and the state is never advanced to

@@ -37,7 +37,7 @@ impl PairConsts for Heavy {
         ..<P66<3> as PairConsts>::MODEL
     };
 }
-type CcHeavy = ClosedChain<Heavy, Arm6A, Arm6B, 6, 6, 12, 6, 6>;
+type CcHeavy = ClosedChain<Heavy, Arm6A, Arm6B, 6, 6, 12, 6, 6, 0, 0>;
 
 #[test]
 fn run_time_mismatch_equals_scaled_constants() {

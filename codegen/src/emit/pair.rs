@@ -48,6 +48,12 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
     let n12 = Literal::usize_unsuffixed(n[0] + n[1]);
     let m = Literal::usize_unsuffixed(pair.task_dim());
     let nr = Literal::usize_unsuffixed(n[0] + n[1] - pair.task_dim());
+    // Redundant degrees per arm (an arm with fewer joints than the task dimension fails the
+    // runtime's compile-time CHECK with a message; no underflow here).
+    let (k1, k2) = (
+        Literal::usize_unsuffixed(n[0].saturating_sub(pair.task_dim())),
+        Literal::usize_unsuffixed(n[1].saturating_sub(pair.task_dim())),
+    );
     let cc_doc = format!(
         " The closed-chain layer of this pair (SPEC.md §2–3): {} + {} joints, task dimension {}, {} pseudovelocities.",
         n[0],
@@ -91,11 +97,11 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
 
             #[doc = #cc_doc]
             /// Start with `ClosedChain::tick` (the control law) or `ClosedChain::track_tick`.
-            pub type ClosedChain = ::coopdyn_runtime::closed_chain::ClosedChain<Kernels, arm1::Kernels, arm2::Kernels, #n1, #n2, #n12, #m, #nr>;
+            pub type ClosedChain = ::coopdyn_runtime::closed_chain::ClosedChain<Kernels, arm1::Kernels, arm2::Kernels, #n1, #n2, #n12, #m, #nr, #k1, #k2>;
 
             /// The closed-loop simulator of this pair (`coopdyn_runtime::sim`): RK4 on the
             /// closed-chain forward dynamics with closure projection.
-            pub type Simulator = ::coopdyn_runtime::sim::Simulator<Kernels, arm1::Kernels, arm2::Kernels, #n1, #n2, #n12, #m, #nr>;
+            pub type Simulator = ::coopdyn_runtime::sim::Simulator<Kernels, arm1::Kernels, arm2::Kernels, #n1, #n2, #n12, #m, #nr, #k1, #k2>;
 
             impl ::coopdyn_runtime::kernels::PairKernels for Kernels {
                 fn model(&self) -> &'static ::coopdyn_runtime::model::PairModel {

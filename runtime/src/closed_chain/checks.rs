@@ -108,8 +108,18 @@ fn rel_d(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
     (a - b).amax() / b.amax().max(1.0)
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -152,7 +162,7 @@ where
     }
 
     /// Residuals of U eq. 12 and eq. 55 at a state.
-    pub fn check_identities(s: &State<N1, N2, N12, M, NR>) -> IdentityResiduals {
+    pub fn check_identities(s: &State<N1, N2, N12, M, NR, K1, K2>) -> IdentityResiduals {
         let mats = Self::matrices(s);
         let d = &s.dist;
         let eye = SMatrix::<f64, M, M>::identity();
@@ -197,7 +207,9 @@ where
     }
 
     /// Compare the distribution blocks with the reference's dense matrices.
-    pub fn check_distribution(s: &State<N1, N2, N12, M, NR>) -> Result<f64, ReferenceError> {
+    pub fn check_distribution(
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
+    ) -> Result<f64, ReferenceError> {
         let model = P::MODEL;
         let rd = reference::distribution_matrices(&model.distribution, &s.r, model.planar)?;
         let d = &s.dist;

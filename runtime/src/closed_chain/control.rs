@@ -10,8 +10,18 @@ use super::{ClosedChain, PairConsts};
 use crate::arm::Arm;
 use nalgebra::{SVector, Vector3, Vector6};
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -100,7 +110,7 @@ where
     /// `τ_i = ID_i(q_i, q̇_i, q̈_i) + J_iᵀ f_ci`. `τ_p[M..]` holds the null-space pseudo-accelerations
     /// of arm 1 (`N1 − M`) then arm 2 (`N2 − M`).
     pub fn control_id(
-        s: &State<N1, N2, N12, M, NR>,
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
         tau_p: &SVector<f64, NR>,
         tau_f: &SVector<f64, M>,
     ) -> SVector<f64, N12> {
@@ -127,7 +137,7 @@ where
     /// Contact wrenches `f_ci = Φ_i Y + Ψ_i ε` for an object acceleration `xdd` and internal
     /// wrench parameter `eps` (what the tick commands).
     pub fn contact_wrenches(
-        s: &State<N1, N2, N12, M, NR>,
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
         xdd: &SVector<f64, M>,
         eps: &SVector<f64, M>,
     ) -> [SVector<f64, M>; 2] {
@@ -141,7 +151,7 @@ where
     /// [`Self::tick`] on an already computed state. Torques beyond the URDF effort limits raise
     /// [`Status::EFFORT_LIMIT`] (and are clamped when [`Config::saturate_effort`]).
     pub fn tick_with_state(
-        s: &State<N1, N2, N12, M, NR>,
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
         tau_p: &SVector<f64, NR>,
         tau_f: &SVector<f64, M>,
         cfg: &Config,

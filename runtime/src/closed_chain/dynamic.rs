@@ -85,8 +85,18 @@ fn finite(name: &str, v: &[f64]) -> Result<(), String> {
     }
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChainDyn for ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChainDyn for ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts + Sync,
     A1: Arm<N1> + Sync,
@@ -164,10 +174,19 @@ where
         Ok(out)
     }
     fn bench_tick(&self, states: &[ClosedState], iterations: usize) -> Result<Vec<f64>, String> {
-        let ring = timing::tick_inputs::<P, A1, A2, N1, N2, N12, M, NR>(states)?;
-        Ok(timing::tick_latencies::<P, A1, A2, N1, N2, N12, M, NR>(
-            &ring, iterations,
-        ))
+        let ring = timing::tick_inputs::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(states)?;
+        Ok(timing::tick_latencies::<
+            P,
+            A1,
+            A2,
+            N1,
+            N2,
+            N12,
+            M,
+            NR,
+            K1,
+            K2,
+        >(&ring, iterations))
     }
     fn time_part(
         &self,
@@ -175,7 +194,7 @@ where
         states: &[ClosedState],
         iterations: u64,
     ) -> Result<Duration, String> {
-        let ring = timing::tick_inputs::<P, A1, A2, N1, N2, N12, M, NR>(states)?;
-        timing::time_part::<P, A1, A2, N1, N2, N12, M, NR>(part, &ring, iterations)
+        let ring = timing::tick_inputs::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(states)?;
+        timing::time_part::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(part, &ring, iterations)
     }
 }

@@ -84,10 +84,22 @@ pub struct ClosedChain<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(PhantomData<(P, A1, A2)>);
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -102,6 +114,10 @@ where
         );
         assert!(NR + M == N12, "NR must equal N12 - M");
         assert!(N1 >= M && N2 >= M, "each arm needs at least M joints");
+        assert!(
+            K1 + M == N1 && K2 + M == N2,
+            "K1, K2 must equal N1 - M, N2 - M"
+        );
         assert!(
             A1::MODEL.joints.len() == N1,
             "arm 1 model has a different joint count"
@@ -129,9 +145,4 @@ where
 
     /// The (zero-sized) value, for `&'static dyn` registries.
     pub const INSTANCE: Self = ClosedChain(PhantomData);
-
-    /// Number of redundant degrees of arm 1 (`N1 − M`).
-    pub const K1: usize = N1 - M;
-    /// Number of redundant degrees of arm 2 (`N2 − M`).
-    pub const K2: usize = N2 - M;
 }

@@ -37,8 +37,18 @@ pub struct Matrices<const N12: usize, const M: usize, const NR: usize> {
     pub nu: SVector<f64, NR>,
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -46,7 +56,7 @@ where
 {
     /// Assemble the closed-chain [`Matrices`] of a state (calls the arms' mass matrix and bias
     /// kernels).
-    pub fn matrices(s: &State<N1, N2, N12, M, NR>) -> Matrices<N12, M, NR> {
+    pub fn matrices(s: &State<N1, N2, N12, M, NR, K1, K2>) -> Matrices<N12, M, NR> {
         let () = Self::CHECK;
         let k1 = N1 - M;
         let dd = &s.dist;
@@ -133,7 +143,7 @@ where
             + dd.psi[1].transpose() * a2.jdqd;
         let wq1 = a1.w * a1.qd_vec();
         let wq2 = a2.w * a2.qd_vec();
-        let stack = |head: &SVector<f64, M>, v1: &SVector<f64, N1>, v2: &SVector<f64, N2>| {
+        let stack = |head: &SVector<f64, M>, v1: &SVector<f64, K1>, v2: &SVector<f64, K2>| {
             SVector::<f64, NR>::from_fn(|r, _| {
                 if r < M {
                     head[r]

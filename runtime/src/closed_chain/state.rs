@@ -30,11 +30,13 @@ pub struct State<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 > {
     /// Arm 1.
-    pub arm1: ArmState<N1, M>,
+    pub arm1: ArmState<N1, M, K1>,
     /// Arm 2.
-    pub arm2: ArmState<N2, M>,
+    pub arm2: ArmState<N2, M, K2>,
     /// `r_i = R_tip,i · grasp_i.xyz` (tip i → object CM, world).
     pub r: [Vector3<f64>; 2],
     /// Object CM position, from arm 1 (`p_tip,1 + r_1`).
@@ -62,8 +64,18 @@ pub struct State<
     pub status: Status,
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -81,7 +93,11 @@ where
     /// Compute the [`State`] at joint positions `q` and velocities `qd` (arm 1 then arm 2): the
     /// tick's state ([`Self::tick_state`]: arms, object pose and twist, closure, status) plus the
     /// dense distribution blocks and their rates, `K_c`, `Λ` and `[−m g; ω × K_c ω]`.
-    pub fn state(q: &[f64; N12], qd: &[f64; N12], cfg: &Config) -> State<N1, N2, N12, M, NR> {
+    pub fn state(
+        q: &[f64; N12],
+        qd: &[f64; N12],
+        cfg: &Config,
+    ) -> State<N1, N2, N12, M, NR, K1, K2> {
         let model = &P::MODEL;
         let planar = model.planar;
         let ts = Self::tick_state(q, qd, cfg);
@@ -138,10 +154,16 @@ where
 /// The tick's status from the per-arm conditioning, the closure errors and what `status` already
 /// holds (non-finite input, joint limits): singular or ill-conditioned arms without the damped
 /// fallback, non-finite input, and (with `cfg.closure_fatal`) a violated closure are fatal.
-pub(super) fn assess<const N1: usize, const N2: usize, const M: usize>(
+pub(super) fn assess<
+    const N1: usize,
+    const N2: usize,
+    const M: usize,
+    const K1: usize,
+    const K2: usize,
+>(
     mut status: Status,
-    arm1: &ArmState<N1, M>,
-    arm2: &ArmState<N2, M>,
+    arm1: &ArmState<N1, M, K1>,
+    arm2: &ArmState<N2, M, K2>,
     closure: &ClosureErrors,
     cfg: &Config,
 ) -> Status {

@@ -17,16 +17,32 @@ use nalgebra::{Matrix3, SVector, Vector3};
 
 /// What one tick computes from `(q, q̇)`.
 #[derive(Clone, Copy, Debug)]
-pub struct TickState<const N1: usize, const N2: usize, const M: usize> {
-    pub arm1: ArmState<N1, M>,
-    pub arm2: ArmState<N2, M>,
+pub struct TickState<
+    const N1: usize,
+    const N2: usize,
+    const M: usize,
+    const K1: usize,
+    const K2: usize,
+> {
+    pub arm1: ArmState<N1, M, K1>,
+    pub arm2: ArmState<N2, M, K2>,
     pub object: ObjectKinematics<M>,
     pub closure: ClosureErrors,
     pub status: Status,
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -35,7 +51,11 @@ where
     /// The tick's state at `(q, q̇)` (arm 1 then arm 2), with the same status rules as
     /// [`Self::state`].
     #[inline(always)]
-    pub fn tick_state(q: &[f64; N12], qd: &[f64; N12], cfg: &Config) -> TickState<N1, N2, M> {
+    pub fn tick_state(
+        q: &[f64; N12],
+        qd: &[f64; N12],
+        cfg: &Config,
+    ) -> TickState<N1, N2, M, K1, K2> {
         let () = Self::CHECK;
         let mut status = Status::OK;
         if !q.iter().chain(qd.iter()).all(|x| x.is_finite()) {
@@ -46,11 +66,11 @@ where
         if beyond_limits(A1::MODEL.joints, &q1) || beyond_limits(A2::MODEL.joints, &q2) {
             status |= Status::JOINT_LIMIT;
         }
-        let arm1 = ArmState::<N1, M>::new::<A1>(&q1, &qd1, cfg);
-        let arm2 = ArmState::<N2, M>::new::<A2>(&q2, &qd2, cfg);
+        let arm1 = ArmState::<N1, M, K1>::new::<A1>(&q1, &qd1, cfg);
+        let arm2 = ArmState::<N2, M, K2>::new::<A2>(&q2, &qd2, cfg);
         let object = P::object_kinematics(&TipStates {
-            p: [&arm1.kin.p, &arm2.kin.p],
-            rot: [&arm1.kin.rot, &arm2.kin.rot],
+            p: [&arm1.p, &arm2.p],
+            rot: [&arm1.rot, &arm2.rot],
             twist: [&arm1.twist, &arm2.twist],
         });
         let (dp, dr) = (object.closure_dp, object.closure_rot);
@@ -83,7 +103,7 @@ where
     /// redundant arms), `τ_i = ID_i(q_i, q̇_i, q̈_i) + J_iᵀ f_ci`, with `acc_i`, `f_ci` from
     /// [`PairConsts::object_wrenches`].
     pub fn control_tick(
-        ts: &TickState<N1, N2, M>,
+        ts: &TickState<N1, N2, M, K1, K2>,
         tau_p: &SVector<f64, NR>,
         tau_f: &SVector<f64, M>,
     ) -> SVector<f64, N12> {
@@ -96,39 +116,17 @@ where
     /// [`Self::control_id`]: `J_i q̈_i = acc_i` (+ `Z_i(τ_p,null,i − Ẇ_i q̇_i)` for redundant arms),
     /// `τ_i = ID_i(q_i, q̇_i, q̈_i) + J_iᵀ f_ci`.
     pub(crate) fn joint_torques(
-        arm1: &ArmState<N1, M>,
-        arm2: &ArmState<N2, M>,
+        arm1: &ArmState<N1, M, K1>,
+        arm2: &ArmState<N2, M, K2>,
         acc: &[SVector<f64, M>; 2],
         f: &[SVector<f64, M>; 2],
         tau_p: &SVector<f64, NR>,
     ) -> SVector<f64, N12> {
-        let k1 = N1 - M;
-        let xi1 = SVector::<f64, N1>::from_fn(|i, _| {
-            if i < k1 {
-                tau_p[M + i] - arm1.wdot_qd[i]
-            } else {
-                0.0
-            }
-        });
-        let xi2 = SVector::<f64, N2>::from_fn(|i, _| {
-            if i < N2 - M {
-                tau_p[M + k1 + i] - arm2.wdot_qd[i]
-            } else {
-                0.0
-            }
-        });
-        let qdd1 = arm1.solve_task(&acc[0])
-            + if k1 > 0 {
-                arm1.z * xi1
-            } else {
-                SVector::zeros()
-            };
-        let qdd2 = arm2.solve_task(&acc[1])
-            + if N2 > M {
-                arm2.z * xi2
-            } else {
-                SVector::zeros()
-            };
+        // Null-space motion Z_i ξ_i, ξ_i = τ_p,null,i − Ẇ_i q̇_i (nothing for K_i = 0).
+        let xi1 = SVector::<f64, K1>::from_fn(|i, _| tau_p[M + i] - arm1.wdot_qd[i]);
+        let xi2 = SVector::<f64, K2>::from_fn(|i, _| tau_p[M + K1 + i] - arm2.wdot_qd[i]);
+        let qdd1 = arm1.solve_task(&acc[0]) + arm1.z * xi1;
+        let qdd2 = arm2.solve_task(&acc[1]) + arm2.z * xi2;
         let id1 = A1::inverse_dynamics_trig(
             &arm1.q,
             &arm1.trig,

@@ -75,8 +75,18 @@ fn pose_error_at<const M: usize>(
     restrict_vec::<M>(&Vector6::new(ep[0], ep[1], ep[2], er[0], er[1], er[2]))
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -84,7 +94,7 @@ where
 {
     /// Object pose error `[p_d − p; log(R_d R_oᵀ)]` (world, task coordinates).
     pub fn pose_error(
-        s: &State<N1, N2, N12, M, NR>,
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
         reference: &ObjectReference<M>,
     ) -> SVector<f64, M> {
         pose_error_at::<M>(&s.p_o, &s.rot_o, reference)
@@ -96,7 +106,7 @@ where
     /// integrator is left unchanged).
     #[allow(clippy::too_many_arguments)]
     pub fn tracking_command(
-        s: &State<N1, N2, N12, M, NR>,
+        s: &State<N1, N2, N12, M, NR, K1, K2>,
         reference: &ObjectReference<M>,
         eps_desired: &SVector<f64, M>,
         eps_measured: Option<&SVector<f64, M>>,
@@ -126,8 +136,8 @@ where
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn tracking_core(
         object: &ObjectAt<'_, M>,
-        arm1: &ArmState<N1, M>,
-        arm2: &ArmState<N2, M>,
+        arm1: &ArmState<N1, M, K1>,
+        arm2: &ArmState<N2, M, K2>,
         reference: &ObjectReference<M>,
         eps_desired: &SVector<f64, M>,
         eps_measured: Option<&SVector<f64, M>>,

@@ -109,6 +109,8 @@ pub struct Simulator<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 > {
     /// Joint positions (arm 1 then arm 2).
     pub q: [f64; N12],
@@ -126,8 +128,18 @@ pub struct Simulator<
     _pair: core::marker::PhantomData<(P, A1, A2)>,
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    Simulator<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> Simulator<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -155,12 +167,12 @@ where
         tau: &[f64; N12],
         noise: &[f64; N12],
     ) -> PlantEval<N12, M> {
-        let mut s = Cc::<P, A1, A2, N1, N2, N12, M, NR>::state(q, qd, &self.cfg.plant_cfg);
+        let mut s = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(q, qd, &self.cfg.plant_cfg);
         self.plant.apply(&mut s);
-        let mats = Cc::<P, A1, A2, N1, N2, N12, M, NR>::matrices(&s);
+        let mats = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(&s);
         let tau_v = SVector::<f64, N12>::from_fn(|i, _| tau[i] + noise[i]);
         let (qdd, eps, mut status) =
-            Cc::<P, A1, A2, N1, N2, N12, M, NR>::forward_dynamics(&mats, &tau_v);
+            Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::forward_dynamics(&mats, &tau_v);
         if s.status.contains(Status::NON_FINITE_INPUT) {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;
         }

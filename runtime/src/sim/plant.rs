@@ -52,9 +52,16 @@ impl<const M: usize> PlantParams<M> {
     /// Rescale the object quantities of a state computed with the nominal model into the
     /// plant's, and apply the disturbance. Linear task coordinates are the first 3 (2 when
     /// planar, `M = 3`), angular the rest.
-    pub fn apply<const N1: usize, const N2: usize, const N12: usize, const NR: usize>(
+    pub fn apply<
+        const N1: usize,
+        const N2: usize,
+        const N12: usize,
+        const NR: usize,
+        const K1: usize,
+        const K2: usize,
+    >(
         &self,
-        s: &mut State<N1, N2, N12, M, NR>,
+        s: &mut State<N1, N2, N12, M, NR, K1, K2>,
     ) {
         if self.mass_factor == 1.0
             && self.inertia_factor == 1.0

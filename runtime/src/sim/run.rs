@@ -258,6 +258,8 @@ pub fn run_scenario<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     sc: &Scenario,
     progress: &mut dyn FnMut(f64),
@@ -271,7 +273,9 @@ pub fn run_scenario<
         const N12: usize,
         const M: usize,
         const NR: usize,
-    > = Simulator<P, A1, A2, N1, N2, N12, M, NR>;
+        const K1: usize,
+        const K2: usize,
+    > = Simulator<P, A1, A2, N1, N2, N12, M, NR, K1, K2>;
     let model = &P::MODEL;
     let home = model
         .home
@@ -291,7 +295,7 @@ pub fn run_scenario<
     }
     let q0: [f64; N12] = core::array::from_fn(|i| home[i]);
     let cfg = Config::DEFAULT;
-    let s0 = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR>::state(&q0, &[0.0; N12], &cfg);
+    let s0 = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&q0, &[0.0; N12], &cfg);
     let (p_h, r_h) = (s0.p_o, s0.rot_o);
     let path = scenario_path(sc, &p_h, &r_h, model.planar);
     let load = scenario_load(sc, &(s0.arm2.tip_pos() - s0.arm1.tip_pos()), &r_h);
@@ -308,7 +312,7 @@ pub fn run_scenario<
         hold: sc.hold,
         ..SimConfig::default()
     };
-    let mut sim = Sim::<P, A1, A2, N1, N2, N12, M, NR>::new(q0, [0.0; N12], sim_cfg, plant);
+    let mut sim = Sim::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::new(q0, [0.0; N12], sim_cfg, plant);
     let gains = Gains::<M> {
         kp: SVector::repeat(sc.kp),
         kd: SVector::repeat(sc.kd),
@@ -335,18 +339,18 @@ pub fn run_scenario<
     let mut tick_ns = 0u64;
     let dt = sc.dt;
     for k in 0..=n_steps {
-        let s = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR>::state(&sim.q, &sim.qd, &cfg);
+        let s = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&sim.q, &sim.qd, &cfg);
         let t = sim.t;
         let r = path.reference::<M>(t);
         let rd = mat3(&r.rot);
-        let e = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR>::pose_error(&s, &r);
+        let e = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::pose_error(&s, &r);
         let eps_d = load.eps::<M>(t, &rd);
         let mut ctrl =
             |t: f64, q: &[f64; N12], qd: &[f64; N12], sample: bool, tau: &mut [f64; N12]| {
                 let r = path.reference::<M>(t);
                 let eps_d = load.eps::<M>(t, &mat3(&r.rot));
                 let start = sample.then(Instant::now);
-                let st = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR>::track_tick(
+                let st = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
                     q, qd, &r, &eps_d, None, &gains, dt, &mut ts, &cfg, tau,
                 );
                 if let Some(s0) = start {
@@ -412,8 +416,18 @@ pub trait SimDyn: Sync {
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String>;
 }
 
-impl<P, A1, A2, const N1: usize, const N2: usize, const N12: usize, const M: usize, const NR: usize>
-    SimDyn for ClosedChain<P, A1, A2, N1, N2, N12, M, NR>
+impl<
+    P,
+    A1,
+    A2,
+    const N1: usize,
+    const N2: usize,
+    const N12: usize,
+    const M: usize,
+    const NR: usize,
+    const K1: usize,
+    const K2: usize,
+> SimDyn for ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
 where
     P: PairConsts + Sync,
     A1: Arm<N1> + Sync,
@@ -423,7 +437,7 @@ where
         P::MODEL_REF
     }
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String> {
-        run_scenario::<P, A1, A2, N1, N2, N12, M, NR>(sc, progress)
+        run_scenario::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(sc, progress)
     }
 }
 

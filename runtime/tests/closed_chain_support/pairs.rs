@@ -27,7 +27,7 @@ impl<const K: u8> PairConsts for P66<K> {
         &HOME_66,
     );
 }
-pub type Cc66<const K: u8> = ClosedChain<P66<K>, Arm6A, Arm6B, 6, 6, 12, 6, 6>;
+pub type Cc66<const K: u8> = ClosedChain<P66<K>, Arm6A, Arm6B, 6, 6, 12, 6, 6, 0, 0>;
 
 /// 7R + 7R redundant spatial pair.
 pub struct P77<const K: u8>;
@@ -42,7 +42,7 @@ impl<const K: u8> PairConsts for P77<K> {
         &HOME_77,
     );
 }
-pub type Cc77<const K: u8> = ClosedChain<P77<K>, Arm7A, Arm7B, 7, 7, 14, 6, 8>;
+pub type Cc77<const K: u8> = ClosedChain<P77<K>, Arm7A, Arm7B, 7, 7, 14, 6, 8, 1, 1>;
 
 /// Swain–Morris planar 3R + 3R.
 pub struct PSm<const K: u8>;
@@ -57,14 +57,14 @@ impl<const K: u8> PairConsts for PSm<K> {
         &HOME_SM,
     );
 }
-pub type CcSm<const K: u8> = ClosedChain<PSm<K>, ArmSm1, ArmSm2, 3, 3, 6, 3, 3>;
+pub type CcSm<const K: u8> = ClosedChain<PSm<K>, ArmSm1, ArmSm2, 3, 3, 6, 3, 3, 0, 0>;
 
 /// Planar 5R + 3R (arm 1 has two redundant degrees).
 pub struct P53<const K: u8>;
 impl<const K: u8> PairConsts for P53<K> {
     const MODEL: PairModel = pair("p53", G_PLANAR, true, [ARM_5, ARM_3], OBJECT_P, K, &HOME_53);
 }
-pub type Cc53<const K: u8> = ClosedChain<P53<K>, Arm5, Arm3, 5, 3, 8, 3, 5>;
+pub type Cc53<const K: u8> = ClosedChain<P53<K>, Arm5, Arm3, 5, 3, 8, 3, 5, 2, 0>;
 
 /// Run `$body` with `$cc` bound to every pair type for distribution kind `$k` (a const u8).
 #[macro_export]

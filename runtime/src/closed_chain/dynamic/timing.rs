@@ -180,6 +180,8 @@ pub struct TickInputs<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 > {
     /// Joint positions (arm 1 then arm 2).
     pub q: [f64; N12],
@@ -208,7 +210,7 @@ pub struct TickInputs<
     /// "Measured" internal wrench (drives the integrator).
     pub eps_meas: SVector<f64, M>,
     /// `ClosedChain::state` at `(q, q̇)`.
-    pub state: State<N1, N2, N12, M, NR>,
+    pub state: State<N1, N2, N12, M, NR, K1, K2>,
     /// `ClosedChain::matrices` of `state`.
     pub mats: Matrices<N12, M, NR>,
 }
@@ -222,7 +224,9 @@ type Cc<
     const N12: usize,
     const M: usize,
     const NR: usize,
-> = ClosedChain<P, A1, A2, N1, N2, N12, M, NR>;
+    const K1: usize,
+    const K2: usize,
+> = ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>;
 
 /// Typed ring from closure-consistent states; refuses states whose tick is not on the normal
 /// (non-fatal) path, since timing the safe-output early return would flatter the numbers.
@@ -236,9 +240,11 @@ pub fn tick_inputs<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     states: &[ClosedState],
-) -> Result<Vec<TickInputs<N1, N2, N12, M, NR>>, String>
+) -> Result<Vec<TickInputs<N1, N2, N12, M, NR, K1, K2>>, String>
 where
     P: PairConsts,
     A1: Arm<N1>,
@@ -254,14 +260,14 @@ where
     for (k, cs) in states.iter().enumerate() {
         let q: [f64; N12] = super::array("q", cs.q.as_slice())?;
         let qd: [f64; N12] = super::array("qd", cs.qd.as_slice())?;
-        let (q1, q2) = Cc::<P, A1, A2, N1, N2, N12, M, NR>::split(&q);
-        let (qd1, qd2) = Cc::<P, A1, A2, N1, N2, N12, M, NR>::split(&qd);
-        let state = Cc::<P, A1, A2, N1, N2, N12, M, NR>::state(&q, &qd, &BENCH_CONFIG);
+        let (q1, q2) = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::split(&q);
+        let (qd1, qd2) = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::split(&qd);
+        let state = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&q, &qd, &BENCH_CONFIG);
         if state.status.is_fatal() {
             let names: Vec<&str> = state.status.names().collect();
             return Err(std::format!("state {k}: fatal status {names:?}"));
         }
-        let mats = Cc::<P, A1, A2, N1, N2, N12, M, NR>::matrices(&state);
+        let mats = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(&state);
         // Desired object pose a little off the current one, so the PD terms work.
         let (a, b, c) = (u(0.05), u(0.05), u(0.05));
         let small = Matrix3::new(1.0, -c, b, c, 1.0, -a, -b, a, 1.0);
@@ -284,7 +290,7 @@ where
         let eps_meas = eps_d + SVector::from_fn(|_, _| u(0.5));
         let mut ts = TrackingState::default();
         let mut tau = [0.0; N12];
-        let st = Cc::<P, A1, A2, N1, N2, N12, M, NR>::track_tick(
+        let st = Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
             &q,
             &qd,
             &reference,
@@ -334,7 +340,7 @@ fn run<S, T>(ring: &[S], iterations: u64, mut f: impl FnMut(&S) -> T) -> Duratio
 }
 
 /// Times one kernel of arm `A` on `(q, q̇, q̈)` picked from each ring entry by `get`.
-fn time_arm<A: Arm<N>, const N: usize, const M: usize, S>(
+fn time_arm<A: Arm<N>, const N: usize, const M: usize, const K: usize, S>(
     kernel: ArmKernel,
     ring: &[S],
     iterations: u64,
@@ -367,7 +373,7 @@ fn time_arm<A: Arm<N>, const N: usize, const M: usize, S>(
         }),
         ArmKernel::ArmState => run(ring, iterations, |s| {
             let (q, qd, _) = get(s);
-            ArmState::<N, M>::new::<A>(q, qd, &BENCH_CONFIG)
+            ArmState::<N, M, K>::new::<A>(q, qd, &BENCH_CONFIG)
         }),
     }
 }
@@ -382,9 +388,11 @@ pub(super) fn time_part<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     part: TimedPart,
-    ring: &[TickInputs<N1, N2, N12, M, NR>],
+    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
     iterations: u64,
 ) -> Result<Duration, String>
 where
@@ -394,10 +402,10 @@ where
 {
     Ok(match part {
         TimedPart::Arm { arm: 0, kernel } => {
-            time_arm::<A1, N1, M, _>(kernel, ring, iterations, |s| (&s.q1, &s.qd1, &s.qdd1))
+            time_arm::<A1, N1, M, K1, _>(kernel, ring, iterations, |s| (&s.q1, &s.qd1, &s.qdd1))
         }
         TimedPart::Arm { arm: 1, kernel } => {
-            time_arm::<A2, N2, M, _>(kernel, ring, iterations, |s| (&s.q2, &s.qd2, &s.qdd2))
+            time_arm::<A2, N2, M, K2, _>(kernel, ring, iterations, |s| (&s.q2, &s.qd2, &s.qdd2))
         }
         TimedPart::Arm { arm, .. } => {
             return Err(std::format!("arm index {arm} (expected 0 or 1)"));
@@ -405,7 +413,7 @@ where
         part => {
             let mut scratch = PartScratch::default();
             run(ring, iterations, |s| {
-                call_tick_part::<P, A1, A2, N1, N2, N12, M, NR>(part, s, &mut scratch)
+                call_tick_part::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(part, s, &mut scratch)
             })
         }
     })
@@ -440,9 +448,11 @@ pub fn call_tick_part<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
     part: TimedPart,
-    s: &TickInputs<N1, N2, N12, M, NR>,
+    s: &TickInputs<N1, N2, N12, M, NR, K1, K2>,
     scratch: &mut PartScratch<N12, M>,
 ) where
     P: PairConsts,
@@ -458,48 +468,54 @@ pub fn call_tick_part<
         const N12: usize,
         const M: usize,
         const NR: usize,
-    > = Cc<P, A1, A2, N1, N2, N12, M, NR>;
+        const K1: usize,
+        const K2: usize,
+    > = Cc<P, A1, A2, N1, N2, N12, M, NR, K1, K2>;
     let cfg = BENCH_CONFIG;
     match part {
         TimedPart::Arm { .. } => {}
         TimedPart::State => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::state(
+            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(
                 &s.q, &s.qd, &cfg,
             ));
         }
         TimedPart::TrackingCommand => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::tracking_command(
-                &s.state,
-                &s.reference,
-                &s.eps_d,
-                Some(&s.eps_meas),
-                &bench_gains::<M>(),
-                BENCH_DT,
-                &mut scratch.tracking,
-            ));
+            black_box(
+                &C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::tracking_command(
+                    &s.state,
+                    &s.reference,
+                    &s.eps_d,
+                    Some(&s.eps_meas),
+                    &bench_gains::<M>(),
+                    BENCH_DT,
+                    &mut scratch.tracking,
+                ),
+            );
         }
         TimedPart::ControlId => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::control_id(
+            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_id(
                 &s.state, &s.tau_p, &s.tau_f,
             ));
         }
         TimedPart::Matrices => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::matrices(&s.state));
+            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(
+                &s.state,
+            ));
         }
         TimedPart::ControlPaper => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::control_paper(
+            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_paper(
                 &s.mats, &s.tau_p, &s.tau_f,
             ));
         }
         TimedPart::PaperTick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR>::state(&s.q, &s.qd, &cfg);
-            let mx = C::<P, A1, A2, N1, N2, N12, M, NR>::matrices(&st);
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR>::control_paper(
+            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&s.q, &s.qd, &cfg);
+            let mx = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(&st);
+            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_paper(
                 &mx, &s.tau_p, &s.tau_f,
             ));
         }
         TimedPart::Tick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR>::tick(
+            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::tick(
                 &s.q,
                 &s.qd,
                 &s.tau_p,
@@ -510,7 +526,7 @@ pub fn call_tick_part<
             let _ = black_box((st, &scratch.tau));
         }
         TimedPart::TrackTick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR>::track_tick(
+            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
                 &s.q,
                 &s.qd,
                 &s.reference,
@@ -539,8 +555,10 @@ pub(super) fn tick_latencies<
     const N12: usize,
     const M: usize,
     const NR: usize,
+    const K1: usize,
+    const K2: usize,
 >(
-    ring: &[TickInputs<N1, N2, N12, M, NR>],
+    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
     iterations: usize,
 ) -> Vec<f64>
 where
@@ -551,8 +569,8 @@ where
     let gains = bench_gains::<M>();
     let mut ts = TrackingState::default();
     let mut tau = [0.0; N12];
-    let mut tick = |s: &TickInputs<N1, N2, N12, M, NR>, tau: &mut [f64; N12]| {
-        Cc::<P, A1, A2, N1, N2, N12, M, NR>::track_tick(
+    let mut tick = |s: &TickInputs<N1, N2, N12, M, NR, K1, K2>, tau: &mut [f64; N12]| {
+        Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
             black_box(&s.q),
             black_box(&s.qd),
             black_box(&s.reference),
