@@ -17,6 +17,7 @@
 //!   `Ż = Ṗ S`, `Ṗ = −(P J̇ᵀ J⁺ᵀ + J⁺ J̇ P)`.
 //! - In all cases `Ẇ q̇ = G⁻¹(Żᵀq̇ − (ŻᵀZ + ZᵀŻ) W q̇)` with `G⁻¹ = (ZᵀZ)⁻¹ = W Wᵀ`.
 
+use super::bounds::all_finite;
 use super::linalg::{Lu, NullLu, task_entries, task_rows};
 use super::status::Config;
 use crate::arm::Arm;
@@ -103,7 +104,7 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             ill_conditioned: false,
             damped: false,
         };
-        let finite = j.iter().all(|x| x.is_finite());
+        let finite = all_finite(&[j.as_slice()]);
         // Null-space basis (and pivot columns for k >= 2), then the factorisation.
         let mut pivots = [0usize; N];
         let lu_ok = finite

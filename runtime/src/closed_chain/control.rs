@@ -2,6 +2,7 @@
 //! law (eq. 66–67) in the paper's matrix form and in the cheap inverse-dynamics form of SPEC.md §3
 //! (the tick).
 
+use super::bounds::all_finite;
 use super::linalg::restrict_vec;
 use super::model::Matrices;
 use super::state::State;
@@ -158,7 +159,7 @@ where
         tau: &mut [f64; N12],
     ) -> Status {
         let mut status = s.status;
-        if !tau_p.iter().chain(tau_f.iter()).all(|x| x.is_finite()) {
+        if !all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;
         }
         if status.is_fatal() {
@@ -176,21 +177,13 @@ where
         cfg: &Config,
         tau: &mut [f64; N12],
     ) -> Status {
-        if !t.iter().all(|x| x.is_finite()) {
+        if !all_finite(&[t.as_slice()]) {
             Self::write_safe(cfg, tau);
             return status | Status::NON_FINITE_OUTPUT | Status::FATAL;
         }
-        let joints = A1::MODEL.joints.iter().chain(A2::MODEL.joints.iter());
-        for ((o, v), joint) in tau.iter_mut().zip(t.iter()).zip(joints) {
-            *o = *v;
-            if let Some(e) = joint.effort.filter(|e| *e > 0.0)
-                && !(v.abs() <= e)
-            {
-                status |= Status::EFFORT_LIMIT;
-                if cfg.saturate_effort {
-                    *o = v.clamp(-e, e);
-                }
-            }
+        let t: &[f64; N12] = &t.data.0[0];
+        if Self::BOUNDS.apply_effort(t, cfg.saturate_effort, tau) {
+            status |= Status::EFFORT_LIMIT;
         }
         status
     }
@@ -206,13 +199,4 @@ where
             }
         }
     }
-}
-
-/// Some joint position lies outside its URDF limits (NaN positions are reported as
-/// non-finite input instead).
-pub(super) fn beyond_limits(joints: &[crate::model::JointModel], q: &[f64]) -> bool {
-    joints
-        .iter()
-        .zip(q)
-        .any(|(j, &x)| j.limits.is_some_and(|(lo, hi)| x < lo || x > hi))
 }

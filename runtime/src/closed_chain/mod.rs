@@ -17,6 +17,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod arm_state;
+pub mod bounds;
 #[cfg(feature = "std")]
 pub mod checks;
 mod control;
@@ -142,6 +143,10 @@ where
             );
         }
     };
+
+    /// Joint and effort limits of both arms, as flat arrays (built at compile time).
+    pub const BOUNDS: bounds::JointBounds<N12> =
+        bounds::JointBounds::new(A1::MODEL.joints, A2::MODEL.joints);
 
     /// The (zero-sized) value, for `&'static dyn` registries.
     pub const INSTANCE: Self = ClosedChain(PhantomData);

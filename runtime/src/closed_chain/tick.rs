@@ -6,7 +6,7 @@
 //! `tick_with_state` / `control_id` on the full state to rounding (tested).
 
 use super::arm_state::ArmState;
-use super::control::beyond_limits;
+use super::bounds::all_finite;
 use super::object::{ObjectKinematics, TipStates};
 use super::state::{ClosureErrors, assess};
 use super::status::{Config, Status};
@@ -58,12 +58,12 @@ where
     ) -> TickState<N1, N2, M, K1, K2> {
         let () = Self::CHECK;
         let mut status = Status::OK;
-        if !q.iter().chain(qd.iter()).all(|x| x.is_finite()) {
+        if !all_finite(&[q, qd]) {
             status |= Status::NON_FINITE_INPUT;
         }
         let (q1, q2) = Self::split(q);
         let (qd1, qd2) = Self::split(qd);
-        if beyond_limits(A1::MODEL.joints, &q1) || beyond_limits(A2::MODEL.joints, &q2) {
+        if Self::BOUNDS.beyond_limits(q) {
             status |= Status::JOINT_LIMIT;
         }
         let arm1 = ArmState::<N1, M, K1>::new::<A1>(&q1, &qd1, cfg);
@@ -164,7 +164,7 @@ where
     ) -> Status {
         let ts = Self::tick_state(q, qd, cfg);
         let mut status = ts.status;
-        if !tau_p.iter().chain(tau_f.iter()).all(|x| x.is_finite()) {
+        if !all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;
         }
         if status.is_fatal() {

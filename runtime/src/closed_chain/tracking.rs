@@ -5,6 +5,7 @@
 //! measured one. The integrator lives in the caller-owned [`TrackingState`].
 
 use super::arm_state::ArmState;
+use super::bounds::all_finite;
 use super::linalg::{log_so3, mat3, restrict_vec};
 use super::state::State;
 use super::status::Status;
@@ -179,6 +180,7 @@ where
         (tau_p, tau_f, Status::OK)
     }
 }
+
 /// All tracking inputs (reference, desired and measured `ε`, gains, `dt`) are finite.
 pub(crate) fn inputs_finite<const M: usize>(
     reference: &ObjectReference<M>,
@@ -187,24 +189,20 @@ pub(crate) fn inputs_finite<const M: usize>(
     gains: &Gains<M>,
     dt: f64,
 ) -> bool {
-    reference
-        .p
-        .iter()
-        .chain(reference.rot.iter().flatten())
-        .all(|x| x.is_finite())
-        && reference
-            .twist
-            .iter()
-            .chain(reference.accel.iter())
-            .all(|x| x.is_finite())
-        && eps_desired.iter().all(|x| x.is_finite())
-        && eps_measured.is_none_or(|e| e.iter().all(|x| x.is_finite()))
-        && gains
-            .kp
-            .iter()
-            .chain(gains.kd.iter())
-            .chain(gains.ki_eps.iter())
-            .all(|x| x.is_finite())
-        && gains.k_null.is_finite()
-        && dt.is_finite()
+    let [r0, r1, r2] = &reference.rot;
+    let measured = eps_measured.map_or(&[][..], |e| e.as_slice());
+    all_finite(&[
+        &reference.p,
+        r0,
+        r1,
+        r2,
+        reference.twist.as_slice(),
+        reference.accel.as_slice(),
+        eps_desired.as_slice(),
+        measured,
+        gains.kp.as_slice(),
+        gains.kd.as_slice(),
+        gains.ki_eps.as_slice(),
+        &[gains.k_null, dt],
+    ])
 }

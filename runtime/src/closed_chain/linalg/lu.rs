@@ -1,14 +1,11 @@
 //! LU factorisation with partial (row) pivoting of a small square matrix.
 
-use super::{eliminate_below, for_each_step, swap_rows_select};
-use core::hint::select_unpredictable as select;
+use super::partial_pivot_lu;
 use nalgebra::{SMatrix, SVector};
 
 /// LU factorisation with partial (row) pivoting of an N×N matrix, `P A = L U`.
 ///
-/// Branch-free apart from the loop bounds: the pivot is chosen and the rows are swapped through
-/// selects, so the factorisation of a 6×6 Jacobian costs about as much as its arithmetic
-/// (≈ 40 ns here, against ≈ 120 ns for the textbook loop with `swap` and an early exit).
+/// Branch-free (see `partial_pivot_lu`).
 #[derive(Clone, Copy, Debug)]
 pub struct Lu<const N: usize> {
     /// `L` below the diagonal (unit diagonal implied), `U` above it, `1/u_kk` on it.
@@ -40,29 +37,14 @@ impl<const N: usize> Lu<N> {
     /// Factorise the row-major matrix `a`.
     #[inline]
     pub fn from_rows(a: &[[f64; N]; N]) -> Self {
-        let mut a = *a;
-        let mut perm: [usize; N] = core::array::from_fn(|i| i);
-        let (mut lo, mut hi, mut bad) = (f64::INFINITY, 0.0f64, false);
-        for_each_step!(N, |k| {
-            let (mut p, mut best) = (k, a[k][k].abs());
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
-                let better = row[k].abs() > best;
-                best = select(better, row[k].abs(), best);
-                p = select(better, i, p);
-            }
-            // Zero, NaN or infinite pivot: singular (or not finite). The elimination goes on
-            // (no early exit: a branch here would cost every tick) and the result is flagged.
-            bad |= !(best > 0.0 && best.is_finite());
-            lo = lo.min(best);
-            hi = hi.max(best);
-            swap_rows_select(&mut a, &mut perm, k, p);
-            eliminate_below(&mut a, k);
-        });
+        let mut lu = *a;
+        let mut perm = [0; N];
+        let (lo, hi, _, bad) = partial_pivot_lu(&mut lu, &mut perm);
         // Entries that never became a pivot are caught by `bad`; finite pivots with non-finite
         // off-diagonal entries make the solution non-finite, which every caller checks.
         let ok = !bad && hi > 0.0;
         Lu {
-            lu: a,
+            lu,
             perm,
             pivot_ratio: if ok { lo / hi } else { 0.0 },
             ok,

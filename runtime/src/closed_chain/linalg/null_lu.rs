@@ -1,22 +1,26 @@
-//! LU with complete pivoting of an `M × (M + 1)` matrix: null vector and minimum-norm solves.
+//! Null vector and minimum-norm solves of an `M × (M + 1)` matrix from one LU of its transpose.
 
-use super::{eliminate_below, for_each_step, swap_rows_select};
+use super::partial_pivot_lu;
 use core::hint::select_unpredictable as select;
 use nalgebra::{SMatrix, SVector};
 
-/// LU with complete pivoting of an `M × (M + 1)` matrix (an arm with one redundant joint):
-/// `J P_c = P_r⁻¹ L [U₁ | u₂]`. It gives the unit null vector as the generalised cross product
-/// of the rows (see [`cofactor_null_vector`]) and minimum-norm solutions of `J x = b`, so a
-/// redundant arm's tick needs one factorisation.
+/// LU with partial pivoting of `Jᵀ` for an `M × (M + 1)` matrix `J` (an arm with one redundant
+/// joint): `P Jᵀ = [L₁; l₂ᵀ] U`, i.e. `J` with its columns pivoted. The `M` pivot rows of `Jᵀ`
+/// are the columns kept, the one left over (`k`) gives the null vector `J n = 0` as the
+/// generalised cross product of the rows of `J` (see [`cofactor_null_vector`]): with `n_k = 1`,
+/// `L₁ᵀ n₁ = −l₂`. Minimum-norm solutions of `J x = b` come from the same factors
+/// (`Uᵀ L₁ᵀ x₁ = b`, then the null component removed), so a redundant arm's tick needs one
+/// factorisation. Partial pivoting of a full-column-rank `Jᵀ` never meets a zero pivot, so this
+/// finds an invertible `M × M` part of `J` whenever `J` has full rank.
 #[derive(Clone, Copy, Debug)]
 pub struct NullLu<const M: usize, const N: usize> {
-    /// `L` below the diagonal (unit diagonal implied), `U₁` above it with `1/u_ii` on it, `u₂` in
-    /// the last column; columns in pivot order.
-    a: [[f64; N]; M],
-    /// Original row of each pivot row.
-    rows: [usize; M],
-    /// Original column of each pivot column; `cols[M]` is the one left over.
+    /// The factors of `P Jᵀ` (N×M): `L` below the diagonal (unit diagonal implied; row `M` is
+    /// `l₂ᵀ`), `U` above it, `1/u_ii` on it.
+    a: [[f64; M]; N],
+    /// Original column of `J` at each pivot position; `cols[M]` is the one left over.
     cols: [usize; N],
+    /// Pivot position of each original column (`cols[pos[c]] = c`).
+    pos: [usize; N],
     /// `n = c/|c|`, `c_j = (−1)^j det(J without column j)`.
     pub null: SVector<f64, N>,
     /// `min |u_ii| / max |u_ii|` (0 when rank deficient).
@@ -28,75 +32,56 @@ pub struct NullLu<const M: usize, const N: usize> {
 impl<const M: usize, const N: usize> NullLu<M, N> {
     /// A placeholder for "not factorised".
     pub const NONE: Self = NullLu {
-        a: [[0.0; N]; M],
-        rows: [0; M],
+        a: [[0.0; M]; N],
         cols: [0; N],
+        pos: [0; N],
         null: SVector::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; 1])),
         pivot_ratio: 0.0,
         ok: false,
     };
 
     /// Factorise `j`. The sign of the null vector: `c = c_k v` with `v` the null vector with a 1
-    /// at the column `k` left over, `sign(c_k) = (−1)^k sign(det J₋ₖ)`,
-    /// `det J₋ₖ = sgn(P_r) · sgn(sort of the kept columns) · Π u_ii`.
+    /// at the column `k` left over, `sign(c_k) = (−1)^k sign(det J₋ₖ)`, and
+    /// `det J₋ₖ = sgn(sort of the kept columns) · Π u_ii` (the rows of `J` are not permuted).
     pub fn new(j: &SMatrix<f64, M, N>) -> Self {
         let mut out = Self::NONE;
         if N != M + 1 {
             return out;
         }
-        let a = &mut out.a;
-        *a = core::array::from_fn(|r| core::array::from_fn(|c| j[(r, c)]));
-        out.rows = core::array::from_fn(|i| i);
-        out.cols = core::array::from_fn(|i| i);
-        let (mut negative, mut bad) = (false, false);
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-        // Branch-free like `Lu::from_rows`: pivot search, row and column swaps through selects.
-        for_each_step!(M, |i| {
-            let (mut pr, mut pc, mut best) = (i, i, -1.0f64);
-            for (r, row) in a.iter().enumerate().skip(i) {
-                for (c, e) in row.iter().enumerate().skip(i) {
-                    let better = e.abs() > best;
-                    best = select(better, e.abs(), best);
-                    pr = select(better, r, pr);
-                    pc = select(better, c, pc);
-                }
-            }
-            bad |= !(best > 0.0 && best.is_finite());
-            negative ^= pr != i;
-            swap_rows_select(a, &mut out.rows, i, pr);
-            swap_cols_select(a, &mut out.cols, i, pc);
-            lo = lo.min(best);
-            hi = hi.max(best);
-            negative ^= a[i][i] < 0.0;
-            eliminate_below(a, i);
-        });
+        out.a = core::array::from_fn(|r| core::array::from_fn(|c| j[(c, r)]));
+        let (lo, hi, negative, bad) = partial_pivot_lu(&mut out.a, &mut out.cols);
         if bad {
             return out;
         }
-        // Null vector: U₁ y = −u₂, y_M = 1, then un-permute and normalise with the cofactor sign.
+        let a = &out.a;
+        // Null vector in pivot order: L₁ᵀ y = −l₂, y_M = 1 (L₁ᵀ is unit upper triangular).
         let mut y = [0.0; N];
         y[M] = 1.0;
         for i in (0..M).rev() {
-            let mut s = -a[i][M];
-            for c in i + 1..M {
-                s -= a[i][c] * y[c];
+            let mut s = -a[M][i];
+            for (r, yr) in y.iter().enumerate().take(M).skip(i + 1) {
+                s -= a[r][i] * yr;
             }
-            y[i] = s * a[i][i];
+            y[i] = s;
         }
         let k = out.cols[M];
         let mut inversions = 0usize;
         for p in 0..M {
             for q in p + 1..M {
-                if out.cols[p] > out.cols[q] {
-                    inversions += 1;
-                }
+                inversions += usize::from(out.cols[p] > out.cols[q]);
             }
         }
         let flip = negative ^ (inversions % 2 == 1) ^ (k % 2 == 1);
-        let mut v = SVector::<f64, N>::zeros();
-        for (i, &c) in out.cols.iter().enumerate() {
-            v[c] = y[i];
-        }
+        // Pivot position of every original column (the inverse of `cols`, without stores to
+        // data-dependent addresses).
+        out.pos = core::array::from_fn(|c| {
+            let mut at = 0;
+            for (i, &col) in out.cols.iter().enumerate() {
+                at = select(col == c, i, at);
+            }
+            at
+        });
+        let v = SVector::<f64, N>::from_fn(|c, _| y[out.pos[c]]);
         let norm = libm::sqrt(v.dot(&v));
         if !(norm > 0.0 && norm.is_finite()) {
             return out;
@@ -108,7 +93,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
     }
 
     /// The minimum-norm solution `J⁺ b` of `J x = b`: the particular solution with `x_k = 0`
-    /// (forward and back substitution), minus its component along the null vector.
+    /// (`Uᵀ w = b` forward, `L₁ᵀ x₁ = w` backward), minus its component along the null vector.
     pub fn solve_min_norm(&self, b: &SVector<f64, M>) -> SVector<f64, N> {
         if !self.ok {
             return SVector::zeros();
@@ -116,23 +101,21 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         let a = &self.a;
         let mut z = [0.0; N];
         for i in 0..M {
-            let mut s = b[self.rows[i]];
-            for c in 0..i {
-                s -= a[i][c] * z[c];
-            }
-            z[i] = s;
-        }
-        for i in (0..M).rev() {
-            let mut s = z[i];
-            for c in i + 1..M {
-                s -= a[i][c] * z[c];
+            let mut s = b[i];
+            for (r, zr) in z.iter().enumerate().take(i) {
+                s -= a[r][i] * zr;
             }
             z[i] = s * a[i][i];
         }
-        let mut x = SVector::<f64, N>::zeros();
-        for i in 0..M {
-            x[self.cols[i]] = z[i];
+        for i in (0..M).rev() {
+            let mut s = z[i];
+            for (r, zr) in z.iter().enumerate().take(M).skip(i + 1) {
+                s -= a[r][i] * zr;
+            }
+            z[i] = s;
         }
+        // z[M] = 0: the column left over takes no part in the particular solution.
+        let x = SVector::<f64, N>::from_fn(|c, _| z[self.pos[c]]);
         let along = self.null.dot(&x);
         x - self.null * along
     }
@@ -148,35 +131,6 @@ pub fn cofactor_null_vector<const M: usize, const N: usize>(
 ) -> Option<SVector<f64, N>> {
     let f = NullLu::new(j);
     f.ok.then_some(f.null)
-}
-
-/// Swap columns `k` and `p ≥ k` of `a` (and entries `k`, `p` of `tag`) through selects (see
-/// [`swap_rows_select`]).
-#[inline(always)]
-fn swap_cols_select<const R: usize, const C: usize>(
-    a: &mut [[f64; C]; R],
-    tag: &mut [usize; C],
-    k: usize,
-    p: usize,
-) {
-    for row in a.iter_mut() {
-        let kept = row[k];
-        let mut moved = kept;
-        for c in k + 1..C {
-            let hit = c == p;
-            moved = select(hit, row[c], moved);
-            row[c] = select(hit, kept, row[c]);
-        }
-        row[k] = moved;
-    }
-    let kept = tag[k];
-    let mut moved = kept;
-    for c in k + 1..C {
-        let hit = c == p;
-        moved = select(hit, tag[c], moved);
-        tag[c] = select(hit, kept, tag[c]);
-    }
-    tag[k] = moved;
 }
 
 #[cfg(test)]

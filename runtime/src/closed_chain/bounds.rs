@@ -1,0 +1,147 @@
+//! Branch-free input and output checks of the tick: finiteness of whole arrays and the URDF's
+//! joint and effort limits of both arms as flat constant arrays (±∞ where the URDF gives none),
+//! built at compile time from the arms' `MODEL`s. A per-entry `Option` match or a short-circuit
+//! `all` costs a branch per joint on every tick; these are straight loops of comparisons.
+
+use crate::model::JointModel;
+
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+/// Every entry of every slice is finite (no NaN, no ±∞): one OR-reduction over the exponent
+/// bits, no branch per entry.
+#[inline]
+pub fn all_finite(slices: &[&[f64]]) -> bool {
+    let mut bad = false;
+    for s in slices {
+        for x in s.iter() {
+            bad |= x.to_bits() & EXPONENT == EXPONENT;
+        }
+    }
+    !bad
+}
+
+/// Position and effort limits of the joints of both arms (arm 1 then arm 2).
+#[derive(Clone, Copy, Debug)]
+pub struct JointBounds<const N12: usize> {
+    /// Lower position limits (−∞ for continuous joints).
+    pub lower: [f64; N12],
+    /// Upper position limits (+∞ for continuous joints).
+    pub upper: [f64; N12],
+    /// Effort limits (+∞ when the URDF gives none or a non-positive one).
+    pub effort: [f64; N12],
+}
+
+impl<const N12: usize> JointBounds<N12> {
+    /// From the joints of arm 1 and arm 2 (`a.len() + b.len()` must be `N12`: checked by the
+    /// closed chain's `CHECK`; extra entries stay unbounded).
+    pub const fn new(a: &[JointModel], b: &[JointModel]) -> Self {
+        let mut out = JointBounds {
+            lower: [f64::NEG_INFINITY; N12],
+            upper: [f64::INFINITY; N12],
+            effort: [f64::INFINITY; N12],
+        };
+        let mut i = 0;
+        while i < N12 && i < a.len() + b.len() {
+            let joint = if i < a.len() { &a[i] } else { &b[i - a.len()] };
+            if let Some((lo, hi)) = joint.limits {
+                out.lower[i] = lo;
+                out.upper[i] = hi;
+            }
+            if let Some(e) = joint.effort
+                && e > 0.0
+            {
+                out.effort[i] = e;
+            }
+            i += 1;
+        }
+        out
+    }
+
+    /// Some position lies outside its limits (NaN positions compare false: they are reported as
+    /// non-finite input instead).
+    #[inline]
+    pub fn beyond_limits(&self, q: &[f64; N12]) -> bool {
+        let mut out = false;
+        for i in 0..N12 {
+            out |= (q[i] < self.lower[i]) | (q[i] > self.upper[i]);
+        }
+        out
+    }
+
+    /// Copy `t` to `tau`; `true` when some entry exceeds its effort limit, and then, with
+    /// `saturate`, that entry is clamped to the limit.
+    #[inline]
+    pub fn apply_effort(&self, t: &[f64; N12], saturate: bool, tau: &mut [f64; N12]) -> bool {
+        let mut over_any = false;
+        for i in 0..N12 {
+            let e = self.effort[i];
+            let over = !(t[i].abs() <= e);
+            over_any |= over;
+            tau[i] = if over & saturate {
+                t[i].clamp(-e, e)
+            } else {
+                t[i]
+            };
+        }
+        over_any
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Inertia, JointKind, Pose};
+
+    fn joint(limits: Option<(f64, f64)>, effort: Option<f64>) -> JointModel {
+        JointModel {
+            name: "j",
+            kind: JointKind::Revolute,
+            origin: Pose::IDENTITY,
+            axis: [0.0, 0.0, 1.0],
+            limits,
+            effort,
+            velocity: None,
+            body: Inertia {
+                mass: 0.0,
+                com: [0.0; 3],
+                inertia: [[0.0; 3]; 3],
+            },
+        }
+    }
+
+    #[test]
+    fn finiteness_of_every_entry() {
+        assert!(all_finite(&[
+            &[0.0, -1.0, f64::MAX, f64::MIN_POSITIVE],
+            &[]
+        ]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+            assert!(!all_finite(&[&[1.0, 2.0], &[3.0, bad]]));
+            assert!(!all_finite(&[&[bad]]));
+        }
+    }
+
+    #[test]
+    fn limits_and_efforts_of_both_arms() {
+        let a = [joint(Some((-1.0, 1.0)), Some(10.0)), joint(None, None)];
+        let b = [joint(Some((0.0, 2.0)), Some(-5.0))];
+        const fn build(a: &[JointModel], b: &[JointModel]) -> JointBounds<3> {
+            JointBounds::new(a, b)
+        }
+        let bounds = build(&a, &b);
+        assert_eq!(bounds.lower, [-1.0, f64::NEG_INFINITY, 0.0]);
+        assert_eq!(bounds.upper, [1.0, f64::INFINITY, 2.0]);
+        assert_eq!(bounds.effort, [10.0, f64::INFINITY, f64::INFINITY]);
+        assert!(!bounds.beyond_limits(&[1.0, 1e300, 0.0]));
+        assert!(bounds.beyond_limits(&[1.0 + 1e-12, 0.0, 1.0]));
+        assert!(bounds.beyond_limits(&[0.0, 0.0, -1e-12]));
+        assert!(!bounds.beyond_limits(&[f64::NAN, 0.0, 1.0]));
+        let mut tau = [0.0; 3];
+        assert!(!bounds.apply_effort(&[10.0, 1e9, -1e9], true, &mut tau));
+        assert_eq!(tau, [10.0, 1e9, -1e9]);
+        assert!(bounds.apply_effort(&[-10.5, 1.0, 2.0], false, &mut tau));
+        assert_eq!(tau, [-10.5, 1.0, 2.0]);
+        assert!(bounds.apply_effort(&[-10.5, 1.0, 2.0], true, &mut tau));
+        assert_eq!(tau, [-10.0, 1.0, 2.0]);
+    }
+}
