@@ -62,6 +62,18 @@ pub trait Arm<const N: usize> {
     fn jacobian_dot_trig(q: &[f64; N], _t: &Trig<N>, qd: &[f64; N]) -> [[f64; N]; 6] {
         Self::jacobian_dot(q, qd)
     }
+    /// [`Arm::tip_kinematics_trig`] and [`Arm::jacobian_dot_trig`] together (what a redundant
+    /// arm's tick needs; generated redundant arms share the forward kinematics of the two).
+    fn tip_kinematics_jdot_trig(
+        q: &[f64; N],
+        t: &Trig<N>,
+        qd: &[f64; N],
+    ) -> (TipKinematics<N>, [[f64; N]; 6]) {
+        (
+            Self::tip_kinematics_trig(q, t, qd),
+            Self::jacobian_dot_trig(q, t, qd),
+        )
+    }
     /// [`Arm::mass_matrix`] with the joints' trigonometry given.
     fn mass_matrix_trig(q: &[f64; N], _t: &Trig<N>) -> [[f64; N]; N] {
         Self::mass_matrix(q)

@@ -126,12 +126,24 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
                 (Shape::Vector(n), arm.joints.iter().zip(&sincos.1).map(|(j, s)| if j.kind == JointKind::Revolute { *s } else { c(1.0) }).collect()),
             ],
         },
-        Kernel { name: "tip_kinematics_trig", doc: trig(&doc_tk), args: &trig_qqd, returns: vec![(Shape::Vector(3), t.tip_p), (Shape::Matrix(3, 3), t.tip_r), (Shape::Matrix(6, n), t.j_rows), (Shape::Vector(6), t.jdqd)] },
-        Kernel { name: "jacobian_dot_trig", doc: trig(&doc_jdot), args: &trig_qqd, returns: vec![(Shape::Matrix(6, n), t.jdot_rows)] },
+        Kernel { name: "tip_kinematics_trig", doc: trig(&doc_tk), args: &trig_qqd, returns: vec![(Shape::Vector(3), t.tip_p.clone()), (Shape::Matrix(3, 3), t.tip_r.clone()), (Shape::Matrix(6, n), t.j_rows.clone()), (Shape::Vector(6), t.jdqd.clone())] },
+        Kernel { name: "jacobian_dot_trig", doc: trig(&doc_jdot), args: &trig_qqd, returns: vec![(Shape::Matrix(6, n), t.jdot_rows.clone())] },
         Kernel { name: "mass_matrix_trig", doc: trig(&doc_d), args: &trig_q, returns: vec![(Shape::Matrix(n, n), t.d)] },
         Kernel { name: "bias_trig", doc: trig(&doc_c), args: &trig_qqd, returns: vec![(Shape::Vector(n), t.bias)] },
         Kernel { name: "inverse_dynamics_trig", doc: trig(&doc_tau), args: &trig_all, returns: vec![(Shape::Vector(n), t.tau)] },
     ];
+    // A redundant arm's tick needs `J̇` next to the tip kinematics (for the null-space rate): one
+    // program for both shares the forward kinematics and the link rates.
+    let redundant = n > pair.task_dim();
+    let mut kernels = kernels;
+    if redundant {
+        kernels.push(Kernel {
+            name: "tip_kinematics_jdot_trig",
+            doc: trig("Tip position, rotation, `J`, `J̇ q̇` and `J̇` in one pass, as `tip_kinematics` and `jacobian_dot` (a redundant arm's tick needs both)."),
+            args: &trig_qqd,
+            returns: vec![(Shape::Vector(3), t.tip_p.clone()), (Shape::Matrix(3, 3), t.tip_r.clone()), (Shape::Matrix(6, n), t.j_rows.clone()), (Shape::Vector(6), t.jdqd.clone()), (Shape::Matrix(6, n), t.jdot_rows)],
+        });
+    }
     let mut fns = TokenStream::new();
     let mut ops = Vec::new();
     for k in &kernels {
@@ -144,6 +156,17 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     let dof = Literal::usize_unsuffixed(n);
     let nn = Literal::usize_unsuffixed(n * n);
     let six_n = Literal::usize_unsuffixed(6 * n);
+    let fused_impl = if redundant {
+        quote! {
+            #[inline]
+            fn tip_kinematics_jdot_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> (::coopdyn_runtime::arm::TipKinematics<#dof>, [[f64; #dof]; 6]) {
+                let (p, rot, jacobian, jacobian_dot_qd, jacobian_dot) = tip_kinematics_jdot_trig(q, &t.sin, &t.cos, qd);
+                (::coopdyn_runtime::arm::TipKinematics { p, rot, jacobian, jacobian_dot_qd }, jacobian_dot)
+            }
+        }
+    } else {
+        TokenStream::new()
+    };
     let op_names = ops.iter().map(|(k, _)| *k);
     let op_totals = ops
         .iter()
@@ -222,6 +245,7 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
                 fn jacobian_dot_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> [[f64; #dof]; 6] {
                     jacobian_dot_trig(q, &t.sin, &t.cos, qd)
                 }
+                #fused_impl
                 #[inline]
                 fn mass_matrix_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>) -> [[f64; #dof]; #dof] {
                     mass_matrix_trig(q, &t.sin, &t.cos)

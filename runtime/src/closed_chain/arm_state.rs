@@ -18,7 +18,7 @@
 //! - In all cases `Ẇ q̇ = G⁻¹(Żᵀq̇ − (ŻᵀZ + ZᵀŻ) W q̇)` with `G⁻¹ = (ZᵀZ)⁻¹ = W Wᵀ`.
 
 use super::bounds::all_finite;
-use super::linalg::{Lu, NullLu, task_entries, task_rows};
+use super::linalg::{Lu, NullLu, task_entries, task_rows, zeros};
 use super::status::Config;
 use crate::arm::Arm;
 use nalgebra::{SMatrix, SVector};
@@ -78,33 +78,65 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// `K = N − M`, checked at compile time wherever a state is built.
     const CHECK: () = assert!(K + M == N, "ArmState: K must be N - M");
 
+    /// A state of nothing (all zero, singular), to be filled by [`ArmState::update`].
+    pub const EMPTY: Self = ArmState {
+        q: [0.0; N],
+        qd: [0.0; N],
+        trig: crate::arm::Trig {
+            sin: [0.0; N],
+            cos: [1.0; N],
+        },
+        p: [0.0; 3],
+        rot: [[0.0; 3]; 3],
+        j: zeros(),
+        jdqd: zeros(),
+        twist: zeros(),
+        factor: Factor::Singular,
+        z: zeros(),
+        w: zeros(),
+        wdot_qd: zeros(),
+        pivot_ratio: 0.0,
+        singular: true,
+        ill_conditioned: true,
+        damped: false,
+    };
+
     /// Compute the per-arm state of arm `A` at `(q, q̇)`.
     #[inline(always)]
     pub fn new<A: Arm<N>>(q: &[f64; N], qd: &[f64; N], cfg: &Config) -> Self {
+        let mut st = Self::EMPTY;
+        st.update::<A>(q, qd, cfg);
+        st
+    }
+
+    /// [`ArmState::new`] in place: every field is overwritten (the tick keeps its state where it
+    /// is instead of moving a kilobyte-sized value around).
+    #[inline(always)]
+    pub fn update<A: Arm<N>>(&mut self, q: &[f64; N], qd: &[f64; N], cfg: &Config) {
         let () = Self::CHECK;
-        let trig = A::trig(q);
-        let kin = A::tip_kinematics_trig(q, &trig, qd);
-        let j: SMatrix<f64, M, N> = task_rows(&kin.jacobian);
-        let qdv = SVector::<f64, N>::from_fn(|i, _| qd[i]);
-        let mut st = ArmState {
-            q: *q,
-            qd: *qd,
-            trig,
-            p: kin.p,
-            rot: kin.rot,
-            j,
-            jdqd: task_entries(&kin.jacobian_dot_qd),
-            twist: j * qdv,
-            factor: Factor::Singular,
-            z: SMatrix::zeros(),
-            w: SMatrix::zeros(),
-            wdot_qd: SVector::zeros(),
-            pivot_ratio: 0.0,
-            singular: false,
-            ill_conditioned: false,
-            damped: false,
+        let st = self;
+        st.q = *q;
+        st.qd = *qd;
+        st.trig = A::trig(q);
+        // A redundant arm's null-space rate needs the full J̇: computed with the tip kinematics.
+        let (kin, jdot) = if K > 0 {
+            let (kin, jdot) = A::tip_kinematics_jdot_trig(q, &st.trig, qd);
+            (kin, Some(jdot))
+        } else {
+            (A::tip_kinematics_trig(q, &st.trig, qd), None)
         };
-        let finite = all_finite(&[j.as_slice()]);
+        st.p = kin.p;
+        st.rot = kin.rot;
+        st.j = task_rows(&kin.jacobian);
+        st.jdqd = task_entries(&kin.jacobian_dot_qd);
+        st.twist = st.j * SVector::<f64, N>::from_fn(|i, _| qd[i]);
+        st.factor = Factor::Singular;
+        st.z = SMatrix::zeros();
+        st.w = SMatrix::zeros();
+        st.wdot_qd = SVector::zeros();
+        st.pivot_ratio = 0.0;
+        st.damped = false;
+        let finite = all_finite(&[st.j.as_slice()]);
         // Null-space basis (and pivot columns for k >= 2), then the factorisation.
         let mut pivots = [0usize; N];
         let lu_ok = finite
@@ -117,18 +149,17 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         st.ill_conditioned = !lu_ok || st.pivot_ratio < cfg.cond_threshold;
         if st.ill_conditioned && cfg.damping > 0.0 && finite {
             st.damped_inverse(cfg.damping);
-            return st;
+            return;
         }
         if !lu_ok {
             st.factor = Factor::Singular;
             st.z = SMatrix::zeros();
             st.w = SMatrix::zeros();
-            return st;
+            return;
         }
-        if K > 0 {
-            st.null_rates::<A>(&pivots[..K.min(N)]);
+        if let Some(jdot) = jdot {
+            st.null_rates(&task_rows(&jdot), &pivots[..K.min(N)]);
         }
-        st
     }
 
     /// `k = 0` or `k ≥ 2`: LU of `T = [J; Zᵀ]`; `W` = rows `M..` of `T⁻¹` (one solve per redundant
@@ -143,7 +174,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
                 }
             })
         });
-        let lu = Lu::from_rows(&rows);
+        // Factorised where it is kept (the caller resets `factor` when this fails).
+        self.factor = Factor::Square(Lu::from_rows(&rows));
+        let Factor::Square(lu) = &self.factor else {
+            return false;
+        };
         self.pivot_ratio = lu.pivot_ratio;
         if !lu.ok {
             return false;
@@ -153,7 +188,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             e[M + r] = 1.0;
             self.w.set_row(r, &lu.solve(&e).transpose());
         }
-        self.factor = Factor::Square(lu);
         true
     }
 
@@ -161,7 +195,10 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// [`super::linalg::cofactor_null_vector`]) and minimum-norm solves, so `T⁻¹ = [J⁺, n]` needs
     /// no second factorisation and `W = nᵀ` exactly. `false` when J is rank deficient.
     fn factor_null(&mut self) -> bool {
-        let f = NullLu::new(&self.j);
+        self.factor = Factor::Null(NullLu::new(&self.j));
+        let Factor::Null(f) = &self.factor else {
+            return false;
+        };
         self.pivot_ratio = f.pivot_ratio;
         if !f.ok {
             return false;
@@ -170,7 +207,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             self.z[(c, 0)] = f.null[c];
             self.w[(0, c)] = f.null[c];
         }
-        self.factor = Factor::Null(f);
         true
     }
 
@@ -204,10 +240,8 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         true
     }
 
-    /// `Ż` and `Ẇ q̇` (needs the full `J̇`, from [`Arm::jacobian_dot`]).
-    fn null_rates<A: Arm<N>>(&mut self, pivots: &[usize]) {
-        let jdot: SMatrix<f64, M, N> =
-            task_rows(&A::jacobian_dot_trig(&self.q, &self.trig, &self.qd));
+    /// `Ż` and `Ẇ q̇` from the task rows of `J̇`.
+    fn null_rates(&mut self, jdot: &SMatrix<f64, M, N>, pivots: &[usize]) {
         let qd = self.qd_vec();
         if K == 1 {
             // W = nᵀ with |n| = 1: Ẇ q̇ = ṅᵀ q̇, ṅ = −J⁺ J̇ n (the general formula below reduces

@@ -21,6 +21,11 @@ pub const fn task_index<const M: usize>(i: usize) -> usize {
     }
 }
 
+/// The zero matrix, in constant context.
+pub const fn zeros<const R: usize, const C: usize>() -> SMatrix<f64, R, C> {
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; R]; C]))
+}
+
 /// Restrict a spatial 6×6 matrix to the task coordinates (M×M).
 #[inline]
 pub fn restrict<const M: usize>(m: &Matrix6<f64>) -> SMatrix<f64, M, M> {

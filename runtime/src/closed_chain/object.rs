@@ -32,6 +32,19 @@ pub struct ObjectKinematics<const M: usize> {
     pub closure_rot: [f64; 3],
 }
 
+impl<const M: usize> ObjectKinematics<M> {
+    /// All zero (a placeholder until the tick fills it).
+    pub const ZERO: Self = ObjectKinematics {
+        r: [[0.0; 3]; 2],
+        p_o: [0.0; 3],
+        rot_o: [[0.0; 3]; 3],
+        nu_obj: super::linalg::zeros(),
+        a_qd: super::linalg::zeros(),
+        closure_dp: [0.0; 3],
+        closure_rot: [0.0; 3],
+    };
+}
+
 /// Per-arm task accelerations and contact wrenches commanded by the tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObjectWrenches<const M: usize> {

@@ -31,6 +31,23 @@ pub struct TickState<
     pub status: Status,
 }
 
+impl<const N1: usize, const N2: usize, const M: usize, const K1: usize, const K2: usize>
+    TickState<N1, N2, M, K1, K2>
+{
+    /// Nothing computed yet (filled by `ClosedChain::tick_state_in`).
+    pub const EMPTY: Self = TickState {
+        arm1: ArmState::EMPTY,
+        arm2: ArmState::EMPTY,
+        object: ObjectKinematics::ZERO,
+        closure: ClosureErrors {
+            position: 0.0,
+            rotation: 0.0,
+            velocity: 0.0,
+        },
+        status: Status::OK,
+    };
+}
+
 impl<
     P,
     A1,
@@ -56,6 +73,19 @@ where
         qd: &[f64; N12],
         cfg: &Config,
     ) -> TickState<N1, N2, M, K1, K2> {
+        let mut ts = TickState::EMPTY;
+        Self::tick_state_in(q, qd, cfg, &mut ts);
+        ts
+    }
+
+    /// [`Self::tick_state`] into `ts` (every field overwritten; no kilobyte-sized moves).
+    #[inline(always)]
+    pub fn tick_state_in(
+        q: &[f64; N12],
+        qd: &[f64; N12],
+        cfg: &Config,
+        ts: &mut TickState<N1, N2, M, K1, K2>,
+    ) {
         let () = Self::CHECK;
         let mut status = Status::OK;
         if !all_finite(&[q, qd]) {
@@ -66,8 +96,9 @@ where
         if Self::BOUNDS.beyond_limits(q) {
             status |= Status::JOINT_LIMIT;
         }
-        let arm1 = ArmState::<N1, M, K1>::new::<A1>(&q1, &qd1, cfg);
-        let arm2 = ArmState::<N2, M, K2>::new::<A2>(&q2, &qd2, cfg);
+        ts.arm1.update::<A1>(&q1, &qd1, cfg);
+        ts.arm2.update::<A2>(&q2, &qd2, cfg);
+        let (arm1, arm2) = (&ts.arm1, &ts.arm2);
         let object = P::object_kinematics(&TipStates {
             p: [&arm1.p, &arm2.p],
             rot: [&arm1.rot, &arm2.rot],
@@ -88,14 +119,9 @@ where
                 velocity: object.a_qd.amax(),
             }
         };
-        let status = assess(status, &arm1, &arm2, &closure, cfg);
-        TickState {
-            arm1,
-            arm2,
-            object,
-            closure,
-            status,
-        }
+        ts.status = assess(status, arm1, arm2, &closure, cfg);
+        ts.object = object;
+        ts.closure = closure;
     }
 
     /// The inverse-dynamics control law on the tick's state (as [`Self::control_id`]):
@@ -162,7 +188,8 @@ where
         cfg: &Config,
         tau: &mut [f64; N12],
     ) -> Status {
-        let ts = Self::tick_state(q, qd, cfg);
+        let mut ts = TickState::EMPTY;
+        Self::tick_state_in(q, qd, cfg, &mut ts);
         let mut status = ts.status;
         if !all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;
@@ -190,7 +217,8 @@ where
         cfg: &Config,
         tau: &mut [f64; N12],
     ) -> Status {
-        let ts = Self::tick_state(q, qd, cfg);
+        let mut ts = TickState::EMPTY;
+        Self::tick_state_in(q, qd, cfg, &mut ts);
         if ts.status.is_fatal() {
             Self::write_safe(cfg, tau);
             // The tracking inputs are not used (the integrator is left alone), but a non-finite

@@ -1,0 +1,119 @@
+//! The kernels the tick calls (`Arm<N>`'s `_trig` variants, which take the joints' sines and
+//! cosines from one `joint_trig`, and the fused `tip_kinematics_jdot_trig` of redundant arms)
+//! against the plain kernels that `arm_kernels.rs` checks against the reference implementation,
+//! on 1000 random states of every arm of every compiled-in pair; and the full `J̇` against central
+//! differences of `J` along `q̇` and against `J̇ q̇`.
+//!
+//! Run with `cargo test --release --features all-pairs --test trig_kernels`.
+
+mod support;
+
+use coopdyn_runtime::arm::Arm;
+use coopdyn_runtime::reference::closure::XorShift64;
+use support::{random_q, random_vec, rel_err};
+
+const STATES: usize = 1000;
+/// The `_trig` kernels run the same expressions as the plain ones (only the sines and cosines
+/// come from outside), so they agree to rounding.
+const SAME: f64 = 1e-13;
+
+fn flat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Vec<f64> {
+    m.iter().flatten().copied().collect()
+}
+
+fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
+    let mut rng = XorShift64::new(seed);
+    let (mut worst_same, mut worst_fd, mut worst_jdqd) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..STATES {
+        let q: [f64; N] = random_q(&A::MODEL, &mut rng).try_into().unwrap();
+        let qd: [f64; N] = random_vec(N, 2.0, &mut rng).try_into().unwrap();
+        let qdd: [f64; N] = random_vec(N, 5.0, &mut rng).try_into().unwrap();
+        let t = A::trig(&q);
+        let tk = A::tip_kinematics(&q, &qd);
+        let jdot = A::jacobian_dot(&q, &qd);
+        let pairs: [(Vec<f64>, Vec<f64>); 6] = [
+            (
+                flat(&A::tip_kinematics_trig(&q, &t, &qd).jacobian),
+                flat(&tk.jacobian),
+            ),
+            (
+                A::tip_kinematics_trig(&q, &t, &qd).jacobian_dot_qd.to_vec(),
+                tk.jacobian_dot_qd.to_vec(),
+            ),
+            (flat(&A::jacobian_dot_trig(&q, &t, &qd)), flat(&jdot)),
+            (
+                flat(&A::mass_matrix_trig(&q, &t)),
+                flat(&A::mass_matrix(&q)),
+            ),
+            (
+                A::bias_trig(&q, &t, &qd).to_vec(),
+                A::bias(&q, &qd).to_vec(),
+            ),
+            (
+                A::inverse_dynamics_trig(&q, &t, &qd, &qdd).to_vec(),
+                A::inverse_dynamics(&q, &qd, &qdd).to_vec(),
+            ),
+        ];
+        let (fused, fused_jdot) = A::tip_kinematics_jdot_trig(&q, &t, &qd);
+        let fused_pairs = [
+            (fused.p.to_vec(), tk.p.to_vec()),
+            (flat(&fused.rot), flat(&tk.rot)),
+            (flat(&fused.jacobian), flat(&tk.jacobian)),
+            (fused.jacobian_dot_qd.to_vec(), tk.jacobian_dot_qd.to_vec()),
+            (flat(&fused_jdot), flat(&jdot)),
+        ];
+        for (a, b) in pairs.iter().chain(fused_pairs.iter()) {
+            worst_same = worst_same.max(rel_err(a, b));
+        }
+        // J̇ = dJ/dt along q̇ (central differences), and J̇ q̇ is the classical bias acceleration.
+        let h = 1e-5;
+        let shifted = |s: f64| -> [f64; N] { core::array::from_fn(|i| q[i] + s * h * qd[i]) };
+        let (jp, jm) = (A::jacobian(&shifted(1.0)), A::jacobian(&shifted(-1.0)));
+        let fd: Vec<f64> = flat(&jp)
+            .iter()
+            .zip(flat(&jm))
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
+        worst_fd = worst_fd.max(rel_err(&flat(&jdot), &fd));
+        let jdot_qd: Vec<f64> = jdot
+            .iter()
+            .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
+            .collect();
+        worst_jdqd = worst_jdqd.max(rel_err(&jdot_qd, &tk.jacobian_dot_qd));
+    }
+    assert!(
+        worst_same <= SAME,
+        "{label}: _trig/fused vs plain {worst_same:e}"
+    );
+    assert!(
+        worst_fd <= 1e-8,
+        "{label}: J̇ vs central differences {worst_fd:e}"
+    );
+    assert!(
+        worst_jdqd <= 1e-13,
+        "{label}: J̇ q̇ vs jacobian_dot_qd {worst_jdqd:e}"
+    );
+}
+
+macro_rules! pair {
+    ($feature:literal, $pair:ident) => {
+        #[cfg(feature = $feature)]
+        #[test]
+        fn $pair() {
+            use coopdyn_generated::$pair as generated;
+            check_arm::<generated::arm1::Kernels, { generated::arm1::DOF }>(
+                concat!(stringify!($pair), " arm 1"),
+                0x7216_0001,
+            );
+            check_arm::<generated::arm2::Kernels, { generated::arm2::DOF }>(
+                concat!(stringify!($pair), " arm 2"),
+                0x7216_0002,
+            );
+        }
+    };
+}
+
+pair!("pair-ur5_pair", ur5_pair);
+pair!("pair-planar_pair", planar_pair);
+pair!("pair-dual_panda", dual_panda);
+pair!("pair-ur5_panda", ur5_panda);
