@@ -195,10 +195,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// [`super::linalg::cofactor_null_vector`]) and minimum-norm solves, so `T⁻¹ = [J⁺, n]` needs
     /// no second factorisation and `W = nᵀ` exactly. `false` when J is rank deficient.
     fn factor_null(&mut self) -> bool {
-        self.factor = Factor::Null(NullLu::new(&self.j));
-        let Factor::Null(f) = &self.factor else {
+        self.factor = Factor::Null(NullLu::NONE);
+        let Factor::Null(f) = &mut self.factor else {
             return false;
         };
+        f.factor(&self.j);
         self.pivot_ratio = f.pivot_ratio;
         if !f.ok {
             return false;

@@ -45,13 +45,23 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
     /// `det J₋ₖ = sgn(sort of the kept columns) · Π u_ii` (the rows of `J` are not permuted).
     pub fn new(j: &SMatrix<f64, M, N>) -> Self {
         let mut out = Self::NONE;
+        out.factor(j);
+        out
+    }
+
+    /// [`NullLu::new`] in place (`self` is overwritten; where the tick keeps it).
+    pub fn factor(&mut self, j: &SMatrix<f64, M, N>) {
+        let out = self;
+        out.ok = false;
+        out.pivot_ratio = 0.0;
         if N != M + 1 {
-            return out;
+            return;
         }
-        out.a = core::array::from_fn(|r| core::array::from_fn(|c| j[(c, r)]));
+        // J's column-major storage is Jᵀ row by row.
+        out.a = j.data.0;
         let (lo, hi, negative, bad) = partial_pivot_lu(&mut out.a, &mut out.cols);
         if bad {
-            return out;
+            return;
         }
         let a = &out.a;
         // Null vector in pivot order: L₁ᵀ y = −l₂, y_M = 1 (L₁ᵀ is unit upper triangular).
@@ -84,12 +94,11 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         let v = SVector::<f64, N>::from_fn(|c, _| y[out.pos[c]]);
         let norm = libm::sqrt(v.dot(&v));
         if !(norm > 0.0 && norm.is_finite()) {
-            return out;
+            return;
         }
         out.null = v * if flip { -1.0 / norm } else { 1.0 / norm };
         out.pivot_ratio = lo / hi;
         out.ok = true;
-        out
     }
 
     /// The minimum-norm solution `J⁺ b` of `J x = b`: the particular solution with `x_k = 0`
