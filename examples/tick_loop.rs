@@ -1,0 +1,41 @@
+//! `track_tick` of one compiled-in pair in a plain loop, for instruction counts and profilers
+//! (`scripts/tick_instructions.sh` runs it under callgrind twice and prints instructions per tick:
+//! deterministic, unlike wall time on a shared machine).
+//!
+//! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS`
+
+use coopdyn_runtime::closed_chain::dynamic::{TimedPart, closed_state_ring};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let name = args.next().unwrap_or_else(|| "ur5_pair".into());
+    let ticks: u64 = match args.next().map(|s| s.parse()) {
+        None => 10_000,
+        Some(Ok(n)) => n,
+        Some(Err(e)) => {
+            eprintln!("error: TICKS must be a count: {e}");
+            std::process::exit(2);
+        }
+    };
+    let Some(cc) = coopdyn_generated::CLOSED_CHAINS
+        .iter()
+        .find(|c| c.model().name == name)
+    else {
+        eprintln!("error: no compiled-in pair `{name}` (build with --features all-pairs?)");
+        std::process::exit(2);
+    };
+    let states = match closed_state_ring(cc.model(), 64, 7) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    };
+    match cc.time_part(TimedPart::TrackTick, &states, ticks) {
+        Ok(d) => println!("{name}: {ticks} ticks in {:.3} ms", d.as_secs_f64() * 1e3),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}
