@@ -118,12 +118,13 @@ fn orthogonal_x(r: &[V3; 2]) -> S6 {
     let d = r[0] - r[1];
     let e = (r[0] + r[1]).skew();
     let e = M3(e.0.map(|row| row.map(|x| -x)));
-    let denom = 4.0 + d.dot(&d);
+    // One division for the whole block (K has six distinct entries).
+    let inv_denom = c(1.0) / (4.0 + d.dot(&d));
     let mut k = M3::zero();
     for i in 0..3 {
         for j in 0..3 {
             let id = if i == j { 2.0 } else { 0.0 };
-            k.0[i][j] = (c(id) + 0.5 * (d.0[i] * d.0[j])) / denom;
+            k.0[i][j] = (c(id) + 0.5 * (d.0[i] * d.0[j])) * inv_denom;
         }
     }
     let et = e.transpose();
