@@ -1,0 +1,57 @@
+//! The tick fills its state in place (`ClosedChain::tick_state_in`, `ArmState::update`): a state
+//! reused from an earlier tick must come out exactly as a freshly built one, whatever the earlier
+//! tick left in it (a normal state, a damped or singular one, a non-finite input). Compared through
+//! the `Debug` text of the whole `TickState` (every field, every bit that prints).
+//!
+//! Run with `cargo test --release --features all-pairs --test tick_state_reuse`.
+
+use coopdyn_runtime::closed_chain::Config;
+use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+
+/// Forces the damped fallback on every state (conditioning threshold above any pivot ratio).
+const DAMPED: Config = Config {
+    cond_threshold: 2.0,
+    damping: 0.05,
+    ..Config::DEFAULT
+};
+/// Marks every state ill-conditioned without the fallback (fatal, factors left singular).
+const SINGULAR: Config = Config {
+    cond_threshold: 2.0,
+    damping: 0.0,
+    ..Config::DEFAULT
+};
+
+macro_rules! pair {
+    ($feature:literal, $pair:ident) => {
+        #[cfg(feature = $feature)]
+        #[test]
+        fn $pair() {
+            use coopdyn_generated::$pair::ClosedChain as Cc;
+            let mut rng = XorShift64::new(0x2E05_E000);
+            let opts = SampleOptions::default();
+            let configs = [Config::DEFAULT, DAMPED, SINGULAR];
+            let mut ts = Cc::tick_state(&[0.0; _], &[0.0; _], &Config::DEFAULT);
+            for k in 0..300 {
+                let (mut q, qd) =
+                    Cc::random_state(&mut rng, &opts).expect("closure-consistent state");
+                if k % 7 == 3 {
+                    q[k % q.len()] = f64::NAN;
+                }
+                let cfg = &configs[k % configs.len()];
+                let fresh = Cc::tick_state(&q, &qd, cfg);
+                Cc::tick_state_in(&q, &qd, cfg, &mut ts);
+                assert_eq!(
+                    format!("{ts:?}"),
+                    format!("{fresh:?}"),
+                    "state {k} (config {}) differs when reused",
+                    k % configs.len()
+                );
+            }
+        }
+    };
+}
+
+pair!("pair-ur5_pair", ur5_pair);
+pair!("pair-planar_pair", planar_pair);
+pair!("pair-dual_panda", dual_panda);
+pair!("pair-ur5_panda", ur5_panda);
