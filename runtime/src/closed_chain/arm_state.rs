@@ -4,8 +4,8 @@
 //! For arm i with `N` joints and task dimension `M` (`k = N − M` redundant degrees):
 //! - `Z` (N×k, `K = k` is a type parameter: nothing is stored for a non-redundant arm): a basis
 //!   of null(J);
-//! - `T = [J; Zᵀ]` (N×N) is factorised once (partial-pivoting LU; for `k = 1` the completely
-//!   pivoted LU of `J` itself serves instead, [`super::linalg::NullLu`]); since `J Z = 0`,
+//! - `T = [J; Zᵀ]` (N×N) is factorised once (partial-pivoting LU; for `k = 1` a partial-pivoting
+//!   LU of `Jᵀ` serves instead, [`super::linalg::NullLu`]); since `J Z = 0`,
 //!   `T⁻¹ = [J⁺, Wᵀ]` with `J⁺ = Jᵀ(JJᵀ)⁻¹` and `W = (ZᵀZ)⁻¹Zᵀ` (so `W Z = I`, `W J⁺ = 0`).
 //!   For `k = 0` this is just `J⁻¹`. The LU pivot ratio is the conditioning estimate.
 //! - `k = 1`: `Z = n = c/|c|` with `c_j = (−1)^j det(J without column j)` (the generalised cross
@@ -30,7 +30,7 @@ pub enum Factor<const N: usize, const M: usize> {
     Singular,
     /// Partial-pivoting LU of `T = [J; Zᵀ]` (N×N; `J` itself when `N = M`).
     Square(Lu<N>),
-    /// Completely pivoted LU of `J` (one redundant degree, `N = M + 1`).
+    /// Partial-pivoting LU of `Jᵀ` (one redundant degree, `N = M + 1`).
     Null(NullLu<M, N>),
     /// The damped inverse `Jᵀ(JJᵀ + λ²I)⁻¹` (see [`ArmState::damped`]).
     Damped(SMatrix<f64, N, M>),
@@ -191,7 +191,7 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         true
     }
 
-    /// `k = 1`: the completely pivoted LU of `J` gives the unit cofactor null vector `n` (see
+    /// `k = 1`: the partial-pivoting LU of `Jᵀ` gives the unit cofactor null vector `n` (see
     /// [`super::linalg::cofactor_null_vector`]) and minimum-norm solves, so `T⁻¹ = [J⁺, n]` needs
     /// no second factorisation and `W = nᵀ` exactly. `false` when J is rank deficient.
     fn factor_null(&mut self) -> bool {

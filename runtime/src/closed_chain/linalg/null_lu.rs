@@ -133,7 +133,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
 /// Unit generalised cross product of the `M` rows of an `M × (M + 1)` matrix: `n = c / |c|` with
 /// `c_j = (−1)^j det(J without column j)`, a null vector of `J` that is a smooth function of `J`
 /// wherever `J` has full rank (no pivot choice shows in the result, no sign flips); from one LU
-/// with complete pivoting ([`NullLu`]). `None` when `N ≠ M + 1`, when `J` is rank deficient or not
+/// of `Jᵀ` ([`NullLu`]). `None` when `N ≠ M + 1`, when `J` is rank deficient or not
 /// finite.
 pub fn cofactor_null_vector<const M: usize, const N: usize>(
     j: &SMatrix<f64, M, N>,
