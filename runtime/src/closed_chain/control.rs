@@ -38,7 +38,7 @@ where
     ) -> (SVector<f64, N12>, SVector<f64, M>, Status) {
         let () = Self::CHECK;
         let fail = |s: Status| (SVector::zeros(), SVector::zeros(), s | Status::FATAL);
-        if !tau.iter().all(|x| x.is_finite()) {
+        if !all_finite(&[tau.as_slice()]) {
             return fail(Status::NON_FINITE_INPUT);
         }
         let Some(dch) = mats.d.cholesky() else {
@@ -51,7 +51,7 @@ where
         let h = tau - mats.c - mats.hm_qd - mats.hv;
         let eps = sch.solve(&(dinv_at.transpose() * h + mats.adot_qd));
         let qdd = dch.solve(&(h - mats.a.transpose() * eps));
-        if !(qdd.iter().chain(eps.iter()).all(|x| x.is_finite())) {
+        if !all_finite(&[qdd.as_slice(), eps.as_slice()]) {
             return fail(Status::NON_FINITE_OUTPUT);
         }
         (qdd, eps, Status::OK)
@@ -81,7 +81,7 @@ where
         let nu_dot = gch.solve(&rhs);
         let eps = sch
             .solve(&(dinv_at.transpose() * (tau - mats.c - mats.hv - mats.hm_qd) + mats.adot_qd));
-        if !(nu_dot.iter().chain(eps.iter()).all(|x| x.is_finite())) {
+        if !all_finite(&[nu_dot.as_slice(), eps.as_slice()]) {
             return fail(Status::NON_FINITE_OUTPUT);
         }
         (nu_dot, eps, Status::OK)
@@ -193,7 +193,7 @@ where
         match cfg.safe_output {
             SafeOutput::Zero => tau.iter_mut().for_each(|t| *t = 0.0),
             SafeOutput::HoldLast => {
-                if !tau.iter().all(|x| x.is_finite()) {
+                if !all_finite(&[tau]) {
                     tau.iter_mut().for_each(|t| *t = 0.0);
                 }
             }

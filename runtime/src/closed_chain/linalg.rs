@@ -78,12 +78,6 @@ pub fn mat3(a: &[[f64; 3]; 3]) -> Matrix3<f64> {
     mat_from(a)
 }
 
-/// `true` when every entry is finite.
-#[inline]
-pub fn all_finite<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> bool {
-    m.iter().all(|x| x.is_finite())
-}
-
 /// Rotation logarithm `θ a` (`R = exp(S(θ a))`, `0 ≤ θ ≤ π`): `atan2` of the skew part away from
 /// `π` (accurate near the identity), the axis from the symmetric part near `π`.
 pub fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
