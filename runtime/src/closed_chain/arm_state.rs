@@ -70,8 +70,6 @@ pub struct ArmState<const N: usize, const M: usize, const K: usize> {
     pub singular: bool,
     /// `pivot_ratio < cond_threshold`.
     pub ill_conditioned: bool,
-    /// The damped-least-squares fallback is in use (`z`, `w`, `wdot_qd` are zero).
-    pub damped: bool,
 }
 
 impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
@@ -98,7 +96,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         pivot_ratio: 0.0,
         singular: true,
         ill_conditioned: true,
-        damped: false,
     };
 
     /// Compute the per-arm state of arm `A` at `(q, q̇)`.
@@ -135,7 +132,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         st.w = SMatrix::zeros();
         st.wdot_qd = SVector::zeros();
         st.pivot_ratio = 0.0;
-        st.damped = false;
         let finite = all_finite(&[st.j.as_slice()]);
         // Null-space basis (and pivot columns for k >= 2), then the factorisation.
         let mut pivots = [0usize; N];
@@ -274,7 +270,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         match g.cholesky() {
             Some(ch) => {
                 self.factor = Factor::Damped(self.j.transpose() * ch.inverse());
-                self.damped = true;
             }
             None => {
                 self.factor = Factor::Singular;
@@ -306,6 +301,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             out.set_column(c, &self.solve_task(&e));
         }
         out
+    }
+
+    /// The damped-least-squares fallback is in use (`z`, `w`, `wdot_qd` are zero).
+    pub fn damped(&self) -> bool {
+        matches!(self.factor, Factor::Damped(_))
     }
 
     /// Joint velocities as a vector.

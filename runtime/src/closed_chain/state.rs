@@ -172,14 +172,14 @@ pub(super) fn assess<
         (
             arm1.singular,
             arm1.ill_conditioned,
-            arm1.damped,
+            arm1.damped(),
             Status::ARM1_SINGULAR,
             Status::ARM1_ILL_CONDITIONED,
         ),
         (
             arm2.singular,
             arm2.ill_conditioned,
-            arm2.damped,
+            arm2.damped(),
             Status::ARM2_SINGULAR,
             Status::ARM2_ILL_CONDITIONED,
         ),
