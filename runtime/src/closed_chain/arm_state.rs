@@ -76,7 +76,7 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// `K = N − M`, checked at compile time wherever a state is built.
     const CHECK: () = assert!(K + M == N, "ArmState: K must be N - M");
 
-    /// A state of nothing (all zero, singular), to be filled by [`ArmState::update`].
+    /// A placeholder for [`ArmState::update`] to fill (zeros, `cos q = 1`, flagged singular).
     pub const EMPTY: Self = ArmState {
         q: [0.0; N],
         qd: [0.0; N],

@@ -267,18 +267,8 @@ where
         let qdd2 = SVector::<f64, N2>::from_fn(|i, _| kkt.qdd[N1 + i]);
         let n1 = s.arm1.w * qdd1 + s.arm1.wdot_qd;
         let n2 = s.arm2.w * qdd2 + s.arm2.wdot_qd;
-        let k1 = N1 - M;
-        let nu_dot: Vec<f64> = (0..NR)
-            .map(|r| {
-                if r < M {
-                    kkt.xdd_c[r]
-                } else if r < M + k1 {
-                    n1[r - M]
-                } else {
-                    n2[r - M - k1]
-                }
-            })
-            .collect();
+        let xdd_c = SVector::<f64, M>::from_fn(|i, _| kkt.xdd_c[i]);
+        let nu_dot: Vec<f64> = Self::stack_nu(&xdd_c, &n1, &n2).iter().copied().collect();
         let (fd_qdd, fd_eps, _) = Self::forward_dynamics(&mats, &tau_id);
         let (ro_nu, ro_eps, _) = Self::reduced_order(&mats, &tau_id);
         Ok(ClosedLoopReport {

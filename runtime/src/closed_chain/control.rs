@@ -158,15 +158,32 @@ where
         cfg: &Config,
         tau: &mut [f64; N12],
     ) -> Status {
-        let mut status = s.status;
-        if !all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
-            status |= Status::NON_FINITE_INPUT | Status::FATAL;
+        let status = s.status | Self::command_status(tau_p, tau_f);
+        Self::output(status, cfg, tau, || Self::control_id(s, tau_p, tau_f))
+    }
+
+    /// `NON_FINITE_INPUT | FATAL` when a command is not finite.
+    pub(crate) fn command_status(tau_p: &SVector<f64, NR>, tau_f: &SVector<f64, M>) -> Status {
+        if all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
+            Status::OK
+        } else {
+            Status::NON_FINITE_INPUT | Status::FATAL
         }
+    }
+
+    /// The output step every tick form ends with: on a fatal `status` the safe value, otherwise
+    /// the torque of `law` through [`Self::finish`].
+    pub(crate) fn output(
+        status: Status,
+        cfg: &Config,
+        tau: &mut [f64; N12],
+        law: impl FnOnce() -> SVector<f64, N12>,
+    ) -> Status {
         if status.is_fatal() {
             Self::write_safe(cfg, tau);
             return status;
         }
-        Self::finish(status, &Self::control_id(s, tau_p, tau_f), cfg, tau)
+        Self::finish(status, &law(), cfg, tau)
     }
 
     /// Write a computed torque `t` to `tau`: non-finite → `NON_FINITE_OUTPUT | FATAL` and the safe

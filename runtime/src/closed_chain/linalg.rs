@@ -120,6 +120,20 @@ mod null_lu;
 pub use lu::Lu;
 pub use null_lu::{NullLu, cofactor_null_vector};
 
+use core::hint::select_unpredictable as select;
+
+/// The permutation `perm` (distinct entries) is odd: the parity of its inversions.
+#[inline(always)]
+fn odd_permutation(perm: &[usize]) -> bool {
+    let mut inversions = 0usize;
+    for (i, a) in perm.iter().enumerate() {
+        for b in &perm[i + 1..] {
+            inversions += usize::from(a > b);
+        }
+    }
+    inversions % 2 == 1
+}
+
 /// In-place LU with partial (row) pivoting of a tall `R × C` matrix (`R ≥ C`): `P A = L U` with
 /// `L` (R×C, unit diagonal implied) below the diagonal, `U` (C×C) above it and `1/u_kk` on it;
 /// `perm[i]` is the original row now at row `i`. Returns the pivots' `(min |u_kk|, max |u_kk|,
@@ -134,7 +148,6 @@ fn partial_pivot_lu<const R: usize, const C: usize>(
     a: &mut [[f64; C]; R],
     perm: &mut [usize; R],
 ) -> (f64, f64, bool, bool) {
-    use core::hint::select_unpredictable as select;
     *perm = core::array::from_fn(|i| i);
     let (mut lo, mut hi, mut negative, mut bad) = (f64::INFINITY, 0.0f64, false, false);
     for_each_step!(C, |k| {
@@ -182,7 +195,6 @@ fn swap_rows_select<const R: usize, const C: usize>(
     k: usize,
     p: usize,
 ) {
-    use core::hint::select_unpredictable as select;
     let (row_k, tag_k) = (a[k], tag[k]);
     let (mut row_p, mut tag_p) = (row_k, tag_k);
     for i in k + 1..R {

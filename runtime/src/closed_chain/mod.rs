@@ -44,6 +44,7 @@ pub use tracking::{Gains, ObjectReference, TrackingState};
 use crate::arm::Arm;
 use crate::model::{Distribution, PairModel};
 use core::marker::PhantomData;
+use nalgebra::SVector;
 
 /// The pair's constants; generated code implements it for its pair type.
 pub trait PairConsts {
@@ -147,6 +148,24 @@ where
     /// Joint and effort limits of both arms, as flat arrays (built at compile time).
     pub const BOUNDS: bounds::JointBounds<N12> =
         bounds::JointBounds::new(A1::MODEL.joints, A2::MODEL.joints);
+
+    /// A pseudovelocity-sized vector (`ν`, `ν̇`, `τ_p`, ...) from its object part and the two
+    /// arms' null-space parts, in that order.
+    pub fn stack_nu(
+        object: &SVector<f64, M>,
+        null1: &SVector<f64, K1>,
+        null2: &SVector<f64, K2>,
+    ) -> SVector<f64, NR> {
+        SVector::from_fn(|r, _| {
+            if r < M {
+                object[r]
+            } else if r < M + K1 {
+                null1[r - M]
+            } else {
+                null2[r - M - K1]
+            }
+        })
+    }
 
     /// The (zero-sized) value, for `&'static dyn` registries.
     pub const INSTANCE: Self = ClosedChain(PhantomData);

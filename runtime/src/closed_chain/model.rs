@@ -58,7 +58,6 @@ where
     /// kernels).
     pub fn matrices(s: &State<N1, N2, N12, M, NR, K1, K2>) -> Matrices<N12, M, NR> {
         let () = Self::CHECK;
-        let k1 = N1 - M;
         let dd = &s.dist;
         let (a1, a2) = (&s.arm1, &s.arm2);
         let pa1 = dd.psi[0].transpose() * a1.j;
@@ -82,10 +81,10 @@ where
         let b = SMatrix::<f64, NR, N12>::from_fn(|r, c| {
             if r < M {
                 g[(r, c)]
-            } else if r < M + k1 {
+            } else if r < M + K1 {
                 if c < N1 { a1.w[(r - M, c)] } else { 0.0 }
             } else if c >= N1 {
-                a2.w[(r - M - k1, c - N1)]
+                a2.w[(r - M - K1, c - N1)]
             } else {
                 0.0
             }
@@ -100,10 +99,10 @@ where
                 } else {
                     gm2[(r - N1, c)]
                 }
-            } else if c < M + k1 {
+            } else if c < M + K1 {
                 if r < N1 { a1.z[(r, c - M)] } else { 0.0 }
             } else if r >= N1 {
-                a2.z[(r - N1, c - M - k1)]
+                a2.z[(r - N1, c - M - K1)]
             } else {
                 0.0
             }
@@ -143,19 +142,8 @@ where
             + dd.psi[1].transpose() * a2.jdqd;
         let wq1 = a1.w * a1.qd_vec();
         let wq2 = a2.w * a2.qd_vec();
-        let stack = |head: &SVector<f64, M>, v1: &SVector<f64, K1>, v2: &SVector<f64, K2>| {
-            SVector::<f64, NR>::from_fn(|r, _| {
-                if r < M {
-                    head[r]
-                } else if r < M + k1 {
-                    v1[r - M]
-                } else {
-                    v2[r - M - k1]
-                }
-            })
-        };
-        let bdot_qd = stack(&x, &a1.wdot_qd, &a2.wdot_qd);
-        let nu = stack(&s.nu_obj, &wq1, &wq2);
+        let bdot_qd = Self::stack_nu(&x, &a1.wdot_qd, &a2.wdot_qd);
+        let nu = Self::stack_nu(&s.nu_obj, &wq1, &wq2);
         Matrices {
             a,
             b,

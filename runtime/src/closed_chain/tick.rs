@@ -190,15 +190,8 @@ where
     ) -> Status {
         let mut ts = TickState::EMPTY;
         Self::tick_state_in(q, qd, cfg, &mut ts);
-        let mut status = ts.status;
-        if !all_finite(&[tau_p.as_slice(), tau_f.as_slice()]) {
-            status |= Status::NON_FINITE_INPUT | Status::FATAL;
-        }
-        if status.is_fatal() {
-            Self::write_safe(cfg, tau);
-            return status;
-        }
-        Self::finish(status, &Self::control_tick(&ts, tau_p, tau_f), cfg, tau)
+        let status = ts.status | Self::command_status(tau_p, tau_f);
+        Self::output(status, cfg, tau, || Self::control_tick(&ts, tau_p, tau_f))
     }
 
     /// Firmware-loop tick with tracking: [`Self::tick_state`], the tracking law of
@@ -246,11 +239,8 @@ where
             dt,
             tracking,
         );
-        let status = ts.status | st;
-        if status.is_fatal() {
-            Self::write_safe(cfg, tau);
-            return status;
-        }
-        Self::finish(status, &Self::control_tick(&ts, &tau_p, &tau_f), cfg, tau)
+        Self::output(ts.status | st, cfg, tau, || {
+            Self::control_tick(&ts, &tau_p, &tau_f)
+        })
     }
 }

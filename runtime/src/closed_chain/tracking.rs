@@ -159,18 +159,9 @@ where
         let xdd = reference.accel
             + gains.kd.component_mul(&(reference.twist - object.nu_obj))
             + gains.kp.component_mul(&e);
-        let k1 = N1 - M;
         let wq1 = arm1.w * arm1.qd_vec();
         let wq2 = arm2.w * arm2.qd_vec();
-        let tau_p = SVector::<f64, NR>::from_fn(|r, _| {
-            if r < M {
-                xdd[r]
-            } else if r < M + k1 {
-                -gains.k_null * wq1[r - M]
-            } else {
-                -gains.k_null * wq2[r - M - k1]
-            }
-        });
+        let tau_p = Self::stack_nu(&xdd, &(wq1 * -gains.k_null), &(wq2 * -gains.k_null));
         if let Some(em) = eps_measured {
             let lim = gains.eps_integral_limit.abs();
             ts.eps_integral =

@@ -1,6 +1,6 @@
 //! LU factorisation with partial (row) pivoting of a small square matrix.
 
-use super::partial_pivot_lu;
+use super::{odd_permutation, partial_pivot_lu};
 use nalgebra::{SMatrix, SVector};
 
 /// LU factorisation with partial (row) pivoting of an N×N matrix, `P A = L U`.
@@ -56,13 +56,11 @@ impl<const N: usize> Lu<N> {
         if !self.ok {
             return 0.0;
         }
-        let mut inversions = 0usize;
-        for p in 0..N {
-            for q in p + 1..N {
-                inversions += usize::from(self.perm[p] > self.perm[q]);
-            }
-        }
-        let mut d = if inversions % 2 == 0 { 1.0 } else { -1.0 };
+        let mut d = if odd_permutation(&self.perm) {
+            -1.0
+        } else {
+            1.0
+        };
         for (k, row) in self.lu.iter().enumerate() {
             d /= row[k];
         }

@@ -1,6 +1,6 @@
 //! Null vector and minimum-norm solves of an `M × (M + 1)` matrix from one LU of its transpose.
 
-use super::partial_pivot_lu;
+use super::{odd_permutation, partial_pivot_lu};
 use core::hint::select_unpredictable as select;
 use nalgebra::{SMatrix, SVector};
 
@@ -75,13 +75,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
             y[i] = s;
         }
         let k = out.cols[M];
-        let mut inversions = 0usize;
-        for p in 0..M {
-            for q in p + 1..M {
-                inversions += usize::from(out.cols[p] > out.cols[q]);
-            }
-        }
-        let flip = negative ^ (inversions % 2 == 1) ^ (k % 2 == 1);
+        let flip = negative ^ odd_permutation(&out.cols[..M]) ^ (k % 2 == 1);
         // Pivot position of every original column (the inverse of `cols`, without stores to
         // data-dependent addresses).
         out.pos = core::array::from_fn(|c| {
