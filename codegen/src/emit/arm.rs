@@ -108,7 +108,7 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     );
     let trig = |doc: &str| vec![doc.to_string(), TRIG_NOTE.to_string()];
     let sincos: (Vec<Expr>, Vec<Expr>) = (q_vars.sin.clone(), q_vars.cos.clone());
-    let kernels = vec![
+    let mut kernels = vec![
         Kernel { name: "tip_pose", doc: vec![doc_pose, joint_list.clone()], args: &arg_q, returns: vec![(Shape::Vector(3), e.tip_p.clone()), (Shape::Matrix(3, 3), e.tip_r.clone())] },
         Kernel { name: "jacobian", doc: vec![doc_j, "Revolute column: `[z_k × (p_tip − p_k); z_k]`; prismatic: `[z_k; 0]`.".into()], args: &arg_q, returns: vec![(Shape::Matrix(6, n), e.j_rows.clone())] },
         Kernel { name: "jacobian_dot", doc: vec![doc_jdot.clone()], args: &arg_qqd, returns: vec![(Shape::Matrix(6, n), e.jdot_rows)] },
@@ -135,7 +135,6 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     // A redundant arm's tick needs `J̇` next to the tip kinematics (for the null-space rate): one
     // program for both shares the forward kinematics and the link rates.
     let redundant = n > pair.task_dim();
-    let mut kernels = kernels;
     if redundant {
         kernels.push(Kernel {
             name: "tip_kinematics_jdot_trig",

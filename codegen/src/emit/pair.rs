@@ -48,11 +48,11 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
     let n12 = Literal::usize_unsuffixed(n[0] + n[1]);
     let m = Literal::usize_unsuffixed(pair.task_dim());
     let nr = Literal::usize_unsuffixed(n[0] + n[1] - pair.task_dim());
-    // Redundant degrees per arm (an arm with fewer joints than the task dimension fails the
-    // runtime's compile-time CHECK with a message; no underflow here).
+    // Redundant degrees per arm (`load_pair` refuses arms with fewer joints than the task
+    // dimension, so no underflow).
     let (k1, k2) = (
-        Literal::usize_unsuffixed(n[0].saturating_sub(pair.task_dim())),
-        Literal::usize_unsuffixed(n[1].saturating_sub(pair.task_dim())),
+        Literal::usize_unsuffixed(n[0] - pair.task_dim()),
+        Literal::usize_unsuffixed(n[1] - pair.task_dim()),
     );
     let cc_doc = format!(
         " The closed-chain layer of this pair (SPEC.md §2–3): {} + {} joints, task dimension {}, {} pseudovelocities.",
