@@ -1,7 +1,8 @@
 //! The kernels the tick calls (`Arm<N>`'s `_trig` variants, which take the joints' sines and
 //! cosines from one `joint_trig`, and the fused `tip_kinematics_jdot_trig` of redundant arms)
 //! against the plain kernels that `arm_kernels.rs` checks against the reference implementation,
-//! on 1000 random states of every arm of every compiled-in pair; and the full `J̇` against central
+//! on 1000 random states of every arm of every compiled-in pair (also the tip pose of
+//! `tip_kinematics_trig` and `joint_trig` against `sin`/`cos`); and the full `J̇` against central
 //! differences of `J` along `q̇` and against `J̇ q̇`.
 //!
 //! Run with `cargo test --release --features all-pairs --test trig_kernels`.
@@ -9,6 +10,7 @@
 mod support;
 
 use coopdyn_runtime::arm::Arm;
+use coopdyn_runtime::model::JointKind;
 use coopdyn_runtime::reference::closure::XorShift64;
 use support::{random_q, random_vec, rel_err};
 
@@ -31,15 +33,23 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
         let t = A::trig(&q);
         let tk = A::tip_kinematics(&q, &qd);
         let jdot = A::jacobian_dot(&q, &qd);
-        let pairs: [(Vec<f64>, Vec<f64>); 6] = [
-            (
-                flat(&A::tip_kinematics_trig(&q, &t, &qd).jacobian),
-                flat(&tk.jacobian),
-            ),
-            (
-                A::tip_kinematics_trig(&q, &t, &qd).jacobian_dot_qd.to_vec(),
-                tk.jacobian_dot_qd.to_vec(),
-            ),
+        let tkt = A::tip_kinematics_trig(&q, &t, &qd);
+        // The joints' trigonometry itself (prismatic entries are unused by the kernels).
+        let revolute = |i: &usize| A::MODEL.joints[*i].kind == JointKind::Revolute;
+        let trig_of: Vec<f64> = (0..N)
+            .filter(revolute)
+            .flat_map(|i| [q[i].sin(), q[i].cos()])
+            .collect();
+        let trig_kernel: Vec<f64> = (0..N)
+            .filter(revolute)
+            .flat_map(|i| [t.sin[i], t.cos[i]])
+            .collect();
+        let pairs: [(Vec<f64>, Vec<f64>); 9] = [
+            (trig_kernel, trig_of),
+            (tkt.p.to_vec(), tk.p.to_vec()),
+            (flat(&tkt.rot), flat(&tk.rot)),
+            (flat(&tkt.jacobian), flat(&tk.jacobian)),
+            (tkt.jacobian_dot_qd.to_vec(), tk.jacobian_dot_qd.to_vec()),
             (flat(&A::jacobian_dot_trig(&q, &t, &qd)), flat(&jdot)),
             (
                 flat(&A::mass_matrix_trig(&q, &t)),
