@@ -1,15 +1,16 @@
 //! The kernels the tick calls (`Arm<N>`'s `_trig` variants, which take the joints' sines and
-//! cosines from one `joint_trig`, and the fused `tip_kinematics_jdot_trig` of redundant arms)
-//! against the plain kernels that `arm_kernels.rs` checks against the reference implementation,
-//! on 1000 random states of every arm of every compiled-in pair (also the tip pose of
-//! `tip_kinematics_trig` and `joint_trig` against `sin`/`cos`); and the full `J̇` against central
-//! differences of `J` along `q̇` and against `J̇ q̇`.
+//! cosines from one `joint_trig`) against the plain kernels that `arm_kernels.rs` checks against
+//! the reference implementation, on 1000 random states of every arm of every compiled-in pair
+//! (also the tip pose of `tip_kinematics_trig` and `joint_trig` against `sin`/`cos`); the
+//! generated full `J̇` against central differences of `J` along `q̇` and against `J̇ q̇`; and the
+//! runtime's `J̇` from `J`'s columns (`arm::jacobian_rate`, what the tick of a redundant arm uses
+//! for the null-space rate) against the generated `J̇`, as a matrix and times a random vector.
 //!
 //! Run with `cargo test --release --features all-pairs --test trig_kernels`.
 
 mod support;
 
-use coopdyn_runtime::arm::Arm;
+use coopdyn_runtime::arm::{Arm, jacobian_rate};
 use coopdyn_runtime::model::JointKind;
 use coopdyn_runtime::reference::closure::XorShift64;
 use support::{random_q, random_vec, rel_err};
@@ -18,6 +19,9 @@ const STATES: usize = 1000;
 /// The `_trig` kernels run the same expressions as the plain ones (only the sines and cosines
 /// come from outside), so they agree to rounding.
 const SAME: f64 = 1e-13;
+/// `J̇` from the Lie brackets of `J`'s columns is a different computation from the generated
+/// symbolic derivative; both are exact, so they differ by rounding only (observed ≲ 1e-15).
+const BRACKET: f64 = 1e-12;
 
 fn flat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
@@ -26,6 +30,7 @@ fn flat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Vec<f64> {
 fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
     let mut rng = XorShift64::new(seed);
     let (mut worst_same, mut worst_fd, mut worst_jdqd) = (0.0f64, 0.0f64, 0.0f64);
+    let mut worst_bracket = 0.0f64;
     for _ in 0..STATES {
         let q: [f64; N] = random_q(&A::MODEL, &mut rng).try_into().unwrap();
         let qd: [f64; N] = random_vec(N, 2.0, &mut rng).try_into().unwrap();
@@ -44,13 +49,12 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
             .filter(revolute)
             .flat_map(|i| [t.sin[i], t.cos[i]])
             .collect();
-        let pairs: [(Vec<f64>, Vec<f64>); 9] = [
+        let pairs: [(Vec<f64>, Vec<f64>); 8] = [
             (trig_kernel, trig_of),
             (tkt.p.to_vec(), tk.p.to_vec()),
             (flat(&tkt.rot), flat(&tk.rot)),
             (flat(&tkt.jacobian), flat(&tk.jacobian)),
             (tkt.jacobian_dot_qd.to_vec(), tk.jacobian_dot_qd.to_vec()),
-            (flat(&A::jacobian_dot_trig(&q, &t, &qd)), flat(&jdot)),
             (
                 flat(&A::mass_matrix_trig(&q, &t)),
                 flat(&A::mass_matrix(&q)),
@@ -64,17 +68,19 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
                 A::inverse_dynamics(&q, &qd, &qdd).to_vec(),
             ),
         ];
-        let (fused, fused_jdot) = A::tip_kinematics_jdot_trig(&q, &t, &qd);
-        let fused_pairs = [
-            (fused.p.to_vec(), tk.p.to_vec()),
-            (flat(&fused.rot), flat(&tk.rot)),
-            (flat(&fused.jacobian), flat(&tk.jacobian)),
-            (fused.jacobian_dot_qd.to_vec(), tk.jacobian_dot_qd.to_vec()),
-            (flat(&fused_jdot), flat(&jdot)),
-        ];
-        for (a, b) in pairs.iter().chain(fused_pairs.iter()) {
+        for (a, b) in &pairs {
             worst_same = worst_same.max(rel_err(a, b));
         }
+        // The runtime's J̇ from the columns of J (the tick's J̇ n for the null-space rate).
+        let x: [f64; N] = random_vec(N, 1.0, &mut rng).try_into().unwrap();
+        let bracket = jacobian_rate::jacobian_dot(&tk.jacobian, &qd);
+        worst_bracket = worst_bracket.max(rel_err(&flat(&bracket), &flat(&jdot)));
+        let jdot_x: Vec<f64> = jdot
+            .iter()
+            .map(|row| row.iter().zip(&x).map(|(a, b)| a * b).sum())
+            .collect();
+        let bracket_x = jacobian_rate::jacobian_dot_times(&tk.jacobian, &qd, &x);
+        worst_bracket = worst_bracket.max(rel_err(&bracket_x, &jdot_x));
         // J̇ = dJ/dt along q̇ (central differences), and J̇ q̇ is the classical bias acceleration.
         let h = 1e-5;
         let shifted = |s: f64| -> [f64; N] { core::array::from_fn(|i| q[i] + s * h * qd[i]) };
@@ -91,9 +97,10 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
             .collect();
         worst_jdqd = worst_jdqd.max(rel_err(&jdot_qd, &tk.jacobian_dot_qd));
     }
+    assert!(worst_same <= SAME, "{label}: _trig vs plain {worst_same:e}");
     assert!(
-        worst_same <= SAME,
-        "{label}: _trig/fused vs plain {worst_same:e}"
+        worst_bracket <= BRACKET,
+        "{label}: J̇ from J's columns vs jacobian_dot {worst_bracket:e}"
     );
     assert!(
         worst_fd <= 1e-8,

@@ -4,6 +4,8 @@
 
 use crate::model::ArmModel;
 
+pub mod jacobian_rate;
+
 /// Tip pose, Jacobian and bias acceleration at one state (the quantities a tick needs together).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TipKinematics<const N: usize> {
@@ -57,22 +59,6 @@ pub trait Arm<const N: usize> {
     /// [`Arm::tip_kinematics`] with the joints' trigonometry given.
     fn tip_kinematics_trig(q: &[f64; N], _t: &Trig<N>, qd: &[f64; N]) -> TipKinematics<N> {
         Self::tip_kinematics(q, qd)
-    }
-    /// [`Arm::jacobian_dot`] with the joints' trigonometry given.
-    fn jacobian_dot_trig(q: &[f64; N], _t: &Trig<N>, qd: &[f64; N]) -> [[f64; N]; 6] {
-        Self::jacobian_dot(q, qd)
-    }
-    /// [`Arm::tip_kinematics_trig`] and [`Arm::jacobian_dot_trig`] together (what a redundant
-    /// arm's tick needs; generated redundant arms share the forward kinematics of the two).
-    fn tip_kinematics_jdot_trig(
-        q: &[f64; N],
-        t: &Trig<N>,
-        qd: &[f64; N],
-    ) -> (TipKinematics<N>, [[f64; N]; 6]) {
-        (
-            Self::tip_kinematics_trig(q, t, qd),
-            Self::jacobian_dot_trig(q, t, qd),
-        )
     }
     /// [`Arm::mass_matrix`] with the joints' trigonometry given.
     fn mass_matrix_trig(q: &[f64; N], _t: &Trig<N>) -> [[f64; N]; N] {

@@ -113,6 +113,51 @@ fn jacobian_matches_finite_differences_of_tip_pose() {
     }
 }
 
+/// `arm::jacobian_rate` (J̇ from the Lie brackets of J's columns, what the tick uses for a
+/// redundant arm's null-space rate) against central differences of the reference J along q̇, on
+/// every fixture arm (revolute and prismatic joints, arbitrary axes and offsets).
+#[test]
+fn jacobian_rate_matches_finite_differences_of_j() {
+    use coopdyn_runtime::arm::jacobian_rate;
+    const N: usize = 7;
+    let mut rng = XorShift64::new(17);
+    let h = 1e-5;
+    let mut checked = 0;
+    for arm in all_arms().into_iter().filter(|a| a.dof() <= N) {
+        let n = arm.dof();
+        for _ in 0..300 {
+            let q = rand_vec(&mut rng, n, 3.0);
+            let qd = rand_vec(&mut rng, n, 2.0);
+            let x = rand_vec(&mut rng, n, 1.0);
+            let jp = jacobian(&arm, (&q + &qd * h).as_slice()).unwrap();
+            let jm = jacobian(&arm, (&q - &qd * h).as_slice()).unwrap();
+            let fd = (jp - jm) / (2.0 * h);
+            // Padded to N columns with zero joint rates (a zero column adds nothing).
+            let j = jacobian(&arm, q.as_slice()).unwrap();
+            let j6: [[f64; N]; 6] = core::array::from_fn(|r| {
+                core::array::from_fn(|c| if c < n { j[(r, c)] } else { 0.0 })
+            });
+            let pad = |v: &DVector<f64>| -> [f64; N] {
+                core::array::from_fn(|c| if c < n { v[c] } else { 0.0 })
+            };
+            let jd = jacobian_rate::jacobian_dot(&j6, &pad(&qd));
+            let jdx = jacobian_rate::jacobian_dot_times(&j6, &pad(&qd), &pad(&x));
+            let scale = fd.amax().max(1.0);
+            let fdx = &fd * &x;
+            for r in 0..6 {
+                for c in 0..n {
+                    let err = (jd[r][c] - fd[(r, c)]).abs() / scale;
+                    assert!(err < 1e-8, "J̇[{r}][{c}]: err {err:e}\n{fd}");
+                }
+                let err = (jdx[r] - fdx[r]).abs() / scale;
+                assert!(err < 1e-8, "(J̇ x)[{r}]: err {err:e}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 900, "only {checked} states checked");
+}
+
 #[test]
 fn jdot_qd_matches_finite_differences_of_j_qd() {
     let mut rng = XorShift64::new(5);

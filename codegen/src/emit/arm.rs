@@ -34,7 +34,6 @@ struct ArmExprs {
     tip_p: Vec<Expr>,
     tip_r: Vec<Expr>,
     j_rows: Vec<Expr>,
-    jdot_rows: Vec<Expr>,
     jdqd: Vec<Expr>,
     d: Vec<Expr>,
     bias: Vec<Expr>,
@@ -54,7 +53,6 @@ fn arm_exprs(pair: &Pair, arm: &Arm, v: &JointVars) -> ArmExprs {
             .iter()
             .flat_map(|r| r.iter().copied())
             .collect(),
-        jdot_rows: jacobian::jacobian_dot(&j_rows, v),
         jdqd: jacobian::jacobian_dot_qd(arm, &kin, &v.qd).to_vec(),
         d: flat_matrix(&crba::mass_matrix(arm, &kin)),
         bias: rnea::inverse_dynamics(arm, &kin, pair.gravity, &v.qd, &zeros),
@@ -73,6 +71,9 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     let e = arm_exprs(pair, arm, &JointVars::new(n));
     let t = arm_exprs(pair, arm, &JointVars::with_trig_inputs(n));
     let q_vars = JointVars::new(n);
+    // The full `J̇` only as the plain kernel: the tick forms what it needs of `J̇` from `J`'s
+    // columns (`coopdyn_runtime::arm::jacobian_rate`), so there is no `_trig` variant.
+    let jdot_rows = jacobian::jacobian_dot(&e.j_rows, &q_vars);
     let names: Vec<&str> = arm.joints.iter().map(|j| j.name.as_str()).collect();
     let joint_list = format!("Joints (argument order): {}.", names.join(", "));
     let (q, qd, qdd) = (("q", n, SLOT_Q), ("qd", n, SLOT_QD), ("qdd", n, SLOT_QDD));
@@ -108,10 +109,10 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     );
     let trig = |doc: &str| vec![doc.to_string(), TRIG_NOTE.to_string()];
     let sincos: (Vec<Expr>, Vec<Expr>) = (q_vars.sin.clone(), q_vars.cos.clone());
-    let mut kernels = vec![
+    let kernels = vec![
         Kernel { name: "tip_pose", doc: vec![doc_pose, joint_list.clone()], args: &arg_q, returns: vec![(Shape::Vector(3), e.tip_p.clone()), (Shape::Matrix(3, 3), e.tip_r.clone())] },
         Kernel { name: "jacobian", doc: vec![doc_j, "Revolute column: `[z_k × (p_tip − p_k); z_k]`; prismatic: `[z_k; 0]`.".into()], args: &arg_q, returns: vec![(Shape::Matrix(6, n), e.j_rows.clone())] },
-        Kernel { name: "jacobian_dot", doc: vec![doc_jdot.clone()], args: &arg_qqd, returns: vec![(Shape::Matrix(6, n), e.jdot_rows)] },
+        Kernel { name: "jacobian_dot", doc: vec![doc_jdot], args: &arg_qqd, returns: vec![(Shape::Matrix(6, n), jdot_rows)] },
         Kernel { name: "jacobian_dot_qd", doc: vec![doc_jdqd], args: &arg_qqd, returns: vec![(Shape::Vector(6), e.jdqd.clone())] },
         Kernel { name: "tip_kinematics", doc: vec![doc_tk.clone()], args: &arg_qqd, returns: vec![(Shape::Vector(3), e.tip_p), (Shape::Matrix(3, 3), e.tip_r), (Shape::Matrix(6, n), e.j_rows), (Shape::Vector(6), e.jdqd)] },
         Kernel { name: "mass_matrix", doc: vec![doc_d.clone()], args: &arg_q, returns: vec![(Shape::Matrix(n, n), e.d)] },
@@ -127,22 +128,10 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
             ],
         },
         Kernel { name: "tip_kinematics_trig", doc: trig(&doc_tk), args: &trig_qqd, returns: vec![(Shape::Vector(3), t.tip_p.clone()), (Shape::Matrix(3, 3), t.tip_r.clone()), (Shape::Matrix(6, n), t.j_rows.clone()), (Shape::Vector(6), t.jdqd.clone())] },
-        Kernel { name: "jacobian_dot_trig", doc: trig(&doc_jdot), args: &trig_qqd, returns: vec![(Shape::Matrix(6, n), t.jdot_rows.clone())] },
         Kernel { name: "mass_matrix_trig", doc: trig(&doc_d), args: &trig_q, returns: vec![(Shape::Matrix(n, n), t.d)] },
         Kernel { name: "bias_trig", doc: trig(&doc_c), args: &trig_qqd, returns: vec![(Shape::Vector(n), t.bias)] },
         Kernel { name: "inverse_dynamics_trig", doc: trig(&doc_tau), args: &trig_all, returns: vec![(Shape::Vector(n), t.tau)] },
     ];
-    // A redundant arm's tick needs `J̇` next to the tip kinematics (for the null-space rate): one
-    // program for both shares the forward kinematics and the link rates.
-    let redundant = n > pair.task_dim();
-    if redundant {
-        kernels.push(Kernel {
-            name: "tip_kinematics_jdot_trig",
-            doc: trig("Tip position, rotation, `J`, `J̇ q̇` and `J̇` in one pass, as `tip_kinematics` and `jacobian_dot` (a redundant arm's tick needs both)."),
-            args: &trig_qqd,
-            returns: vec![(Shape::Vector(3), t.tip_p.clone()), (Shape::Matrix(3, 3), t.tip_r.clone()), (Shape::Matrix(6, n), t.j_rows.clone()), (Shape::Vector(6), t.jdqd.clone()), (Shape::Matrix(6, n), t.jdot_rows)],
-        });
-    }
     let mut fns = TokenStream::new();
     let mut ops = Vec::new();
     for k in &kernels {
@@ -155,17 +144,6 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
     let dof = Literal::usize_unsuffixed(n);
     let nn = Literal::usize_unsuffixed(n * n);
     let six_n = Literal::usize_unsuffixed(6 * n);
-    let fused_impl = if redundant {
-        quote! {
-            #[inline]
-            fn tip_kinematics_jdot_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> (::coopdyn_runtime::arm::TipKinematics<#dof>, [[f64; #dof]; 6]) {
-                let (p, rot, jacobian, jacobian_dot_qd, jacobian_dot) = tip_kinematics_jdot_trig(q, &t.sin, &t.cos, qd);
-                (::coopdyn_runtime::arm::TipKinematics { p, rot, jacobian, jacobian_dot_qd }, jacobian_dot)
-            }
-        }
-    } else {
-        TokenStream::new()
-    };
     let op_names = ops.iter().map(|(k, _)| *k);
     let op_totals = ops
         .iter()
@@ -240,11 +218,6 @@ pub fn arm_module_code(pair: &Pair, index: usize) -> ArmCode {
                     let (p, rot, jacobian, jacobian_dot_qd) = tip_kinematics_trig(q, &t.sin, &t.cos, qd);
                     ::coopdyn_runtime::arm::TipKinematics { p, rot, jacobian, jacobian_dot_qd }
                 }
-                #[inline]
-                fn jacobian_dot_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> [[f64; #dof]; 6] {
-                    jacobian_dot_trig(q, &t.sin, &t.cos, qd)
-                }
-                #fused_impl
                 #[inline]
                 fn mass_matrix_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>) -> [[f64; #dof]; #dof] {
                     mass_matrix_trig(q, &t.sin, &t.cos)

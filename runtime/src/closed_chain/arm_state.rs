@@ -20,7 +20,7 @@
 use super::bounds::all_finite;
 use super::linalg::{Lu, NullLu, task_entries, task_rows, zeros};
 use super::status::Config;
-use crate::arm::Arm;
+use crate::arm::{Arm, jacobian_rate};
 use nalgebra::{SMatrix, SVector};
 
 /// How `J` (or `T = [J; Zᵀ]`) was factorised, for the solves of the tick.
@@ -115,13 +115,7 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         st.q = *q;
         st.qd = *qd;
         st.trig = A::trig(q);
-        // A redundant arm's null-space rate needs the full J̇: computed with the tip kinematics.
-        let (kin, jdot) = if K > 0 {
-            let (kin, jdot) = A::tip_kinematics_jdot_trig(q, &st.trig, qd);
-            (kin, Some(jdot))
-        } else {
-            (A::tip_kinematics_trig(q, &st.trig, qd), None)
-        };
+        let kin = A::tip_kinematics_trig(q, &st.trig, qd);
         st.p = kin.p;
         st.rot = kin.rot;
         st.j = task_rows(&kin.jacobian);
@@ -153,8 +147,8 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             st.w = SMatrix::zeros();
             return;
         }
-        if let Some(jdot) = jdot {
-            st.null_rates(&task_rows(&jdot), &pivots[..K.min(N)]);
+        if K > 0 {
+            st.null_rates(&kin.jacobian, &pivots[..K.min(N)]);
         }
     }
 
@@ -237,17 +231,20 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         true
     }
 
-    /// `Ż` and `Ẇ q̇` from the task rows of `J̇`.
-    fn null_rates(&mut self, jdot: &SMatrix<f64, M, N>, pivots: &[usize]) {
+    /// `Ż` and `Ẇ q̇`, with `J̇` from the columns of the (6-row) tip Jacobian `j6`
+    /// ([`jacobian_rate`]).
+    fn null_rates(&mut self, j6: &[[f64; N]; 6], pivots: &[usize]) {
         let qd = self.qd_vec();
         if K == 1 {
             // W = nᵀ with |n| = 1: Ẇ q̇ = ṅᵀ q̇, ṅ = −J⁺ J̇ n (the general formula below reduces
-            // to this since ṅᵀn = 0 and (ZᵀZ)⁻¹ = 1).
-            let n = self.z.column(0).into_owned();
-            let nd = -self.solve_task(&(jdot * n));
+            // to this since ṅᵀn = 0 and (ZᵀZ)⁻¹ = 1). J̇ n without forming J̇.
+            let n: [f64; N] = core::array::from_fn(|c| self.z[(c, 0)]);
+            let jdot_n = jacobian_rate::jacobian_dot_times(j6, &self.qd, &n);
+            let nd = -self.solve_task(&task_entries(&jdot_n));
             self.wdot_qd[0] = nd.dot(&qd);
             return;
         }
+        let jdot: SMatrix<f64, M, N> = task_rows(&jacobian_rate::jacobian_dot(j6, &self.qd));
         let jpinv = self.jpinv();
         let p = SMatrix::<f64, N, N>::identity() - jpinv * self.j;
         let pd = -(p * jdot.transpose() * jpinv.transpose() + jpinv * jdot * p);
