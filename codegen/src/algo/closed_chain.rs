@@ -5,8 +5,8 @@
 //! Written densely in 6×6 blocks (`L_i = I + N(r_i)`, `N(r)` = lower-left `−S(r)`): the pair's
 //! distribution kind, weights, object mass and inertia and grasp offsets are literals, so the
 //! identity and zero blocks and the kind's structure fold away while the formulas are built; the
-//! orthogonal kind's `(LLᵀ)⁻¹` is the closed form of the Schur complement
-//! `K = (2I + ½ddᵀ)/(4 + |d|²)`, `d = r1 − r2`. Planar pairs (SPEC.md §4) use the spatial formulas
+//! orthogonal kind's dense `Φ = Lᵀ(LLᵀ)⁻¹` is applied as an operator, `(LLᵀ)⁻¹` through the
+//! closed form of its Schur complement `K = (2I + ½ddᵀ)/(4 + |d|²)`, `d = r1 − r2`. Planar pairs (SPEC.md §4) use the spatial formulas
 //! with the out-of-plane components zero, restricted to `[v_x, v_y, ω_z]`.
 
 use crate::model::{Distribution, Pair};
@@ -52,18 +52,6 @@ fn scale(a: &S6, s: f64) -> S6 {
     a.map(|r| r.map(|x| x * s))
 }
 
-fn mul(a: &S6, b: &S6) -> S6 {
-    let mut m = zero6();
-    for i in 0..6 {
-        for j in 0..6 {
-            let row = a[i];
-            let col: [Expr; 6] = core::array::from_fn(|k| b[k][j]);
-            m[i][j] = crate::sym::ops::dot(&row, &col);
-        }
-    }
-    m
-}
-
 fn tr(a: &S6) -> S6 {
     core::array::from_fn(|i| core::array::from_fn(|j| a[j][i]))
 }
@@ -76,72 +64,103 @@ fn vadd(a: &[Expr; 6], b: &[Expr; 6]) -> [Expr; 6] {
     core::array::from_fn(|i| a[i] + b[i])
 }
 
-/// `L`, `Φ`, `Ψ` blocks of `kind` at the grasp vectors `r` (SPEC.md §2 table).
+/// `L`, `Φ`, `Ψ` blocks of `kind` at the grasp vectors `r` (SPEC.md §2 table). `Φ` is kept as
+/// blocks where they are sparse; the orthogonal kind's `Φ_i = L_iᵀ(LLᵀ)⁻¹` is dense, so it is
+/// applied as an operator instead ([`Blocks::phi_times`], [`Blocks::phi_t_times`]).
 struct Blocks {
+    r: [V3; 2],
     l: [S6; 2],
-    phi: [S6; 2],
+    /// `None` for the orthogonal kind.
+    phi: Option<[S6; 2]>,
     psi: [S6; 2],
 }
 
-fn blocks(kind: &Distribution, r: &[V3; 2]) -> Blocks {
-    let i6 = eye6();
-    let n = [n_of(&r[0]), n_of(&r[1])];
-    let l = [add(&i6, &n[0]), add(&i6, &n[1])];
-    let linv = [add(&i6, &scale(&n[0], -1.0)), add(&i6, &scale(&n[1], -1.0))];
-    let weighted = |c1: f64, c2: f64| Blocks {
-        l,
-        phi: [scale(&linv[0], c1), scale(&linv[1], c2)],
-        psi: [scale(&linv[0], -1.0), linv[1]],
-    };
-    match *kind {
-        Distribution::MasterSlave => Blocks {
+impl Blocks {
+    fn new(kind: &Distribution, r: &[V3; 2]) -> Blocks {
+        let i6 = eye6();
+        let n = [n_of(&r[0]), n_of(&r[1])];
+        let l = [add(&i6, &n[0]), add(&i6, &n[1])];
+        let linv = [add(&i6, &scale(&n[0], -1.0)), add(&i6, &scale(&n[1], -1.0))];
+        let weighted = |c1: f64, c2: f64| Blocks {
+            r: *r,
             l,
-            phi: [linv[0], zero6()],
-            // Ψ1 = −L1⁻¹L2 = −(I + N(r2 − r1)), Ψ2 = I.
-            psi: [scale(&add(&i6, &n_of(&(r[1] - r[0]))), -1.0), i6],
-        },
-        Distribution::Weighted { c } => weighted(c[0], c[1]),
-        Distribution::NoSqueeze => weighted(0.5, 0.5),
-        Distribution::Orthogonal => {
-            let x = orthogonal_x(r);
-            Blocks {
+            phi: Some([scale(&linv[0], c1), scale(&linv[1], c2)]),
+            psi: [scale(&linv[0], -1.0), linv[1]],
+        };
+        match *kind {
+            Distribution::MasterSlave => Blocks {
+                r: *r,
                 l,
-                phi: [mul(&tr(&l[0]), &x), mul(&tr(&l[1]), &x)],
+                phi: Some([linv[0], zero6()]),
+                // Ψ1 = −L1⁻¹L2 = −(I + N(r2 − r1)), Ψ2 = I.
+                psi: [scale(&add(&i6, &n_of(&(r[1] - r[0]))), -1.0), i6],
+            },
+            Distribution::Weighted { c } => weighted(c[0], c[1]),
+            Distribution::NoSqueeze => weighted(0.5, 0.5),
+            Distribution::Orthogonal => Blocks {
+                r: *r,
+                l,
+                phi: None,
                 psi: [scale(&linv[0], -1.0), linv[1]],
+            },
+        }
+    }
+
+    /// `[Φ_1 y, Φ_2 y]`; orthogonal: `Φ_i y = L_iᵀ (LLᵀ)⁻¹ y`, the solve done once.
+    fn phi_times(&self, y: &[Expr; 6]) -> [[Expr; 6]; 2] {
+        match &self.phi {
+            Some(phi) => [mat_vec(&phi[0], y), mat_vec(&phi[1], y)],
+            None => {
+                let z = lllt_inverse_times(&self.r, y);
+                [mat_vec(&tr(&self.l[0]), &z), mat_vec(&tr(&self.l[1]), &z)]
             }
+        }
+    }
+
+    /// `Φ_1ᵀ t_1 + Φ_2ᵀ t_2`; orthogonal: `(LLᵀ)⁻¹ (L_1 t_1 + L_2 t_2)`.
+    fn phi_t_times(&self, t: &[[Expr; 6]; 2]) -> [Expr; 6] {
+        match &self.phi {
+            Some(phi) => vadd(&mat_vec(&tr(&phi[0]), &t[0]), &mat_vec(&tr(&phi[1]), &t[1])),
+            None => lllt_inverse_times(
+                &self.r,
+                &vadd(&mat_vec(&self.l[0], &t[0]), &mat_vec(&self.l[1], &t[1])),
+            ),
         }
     }
 }
 
-/// `(LLᵀ)⁻¹ = [[½I + ¼ĒᵀKĒ, −½ĒᵀK], [−½KĒ, K]]`, `Ē = −S(r1 + r2)`, `K = (2I + ½ddᵀ)/(4 + |d|²)`.
-fn orthogonal_x(r: &[V3; 2]) -> S6 {
+/// `(LLᵀ)⁻¹ u` without forming the 6×6 inverse: `LLᵀ = [[2I, −Ē], [Ē, 2I + E_1E_1ᵀ + E_2E_2ᵀ]]`
+/// (`E_i = −S(r_i)`, `Ē = E_1 + E_2 = −S(r_1 + r_2)`), whose Schur complement has the closed-form
+/// inverse `K = (2I + ½ddᵀ)/(4 + |d|²)`, `d = r_1 − r_2`. With `s = K(u_n − ½Ē u_f)`:
+/// `(LLᵀ)⁻¹u = [½(u_f − Ēᵀ s); s]` (≈ 40 operations instead of a dense 6×6 product).
+fn lllt_inverse_times(r: &[V3; 2], u: &[Expr; 6]) -> [Expr; 6] {
     let d = r[0] - r[1];
-    let e = (r[0] + r[1]).skew();
-    let e = M3(e.0.map(|row| row.map(|x| -x)));
-    // One division for the whole block (K has six distinct entries).
+    // Ē v = −(r_1 + r_2) × v, Ēᵀ v = (r_1 + r_2) × v.
+    let sum = V3([
+        r[0].0[0] + r[1].0[0],
+        r[0].0[1] + r[1].0[1],
+        r[0].0[2] + r[1].0[2],
+    ]);
+    let uf = V3([u[0], u[1], u[2]]);
+    let un = V3([u[3], u[4], u[5]]);
+    let e_uf = sum.cross(&uf);
+    // w = u_n − ½Ē u_f = u_n + ½(r_1 + r_2) × u_f.
+    let w: [Expr; 3] = core::array::from_fn(|i| un.0[i] + 0.5 * e_uf.0[i]);
+    // s = K w = (2w + ½d(d·w))/(4 + |d|²), one division.
     let inv_denom = c(1.0) / (4.0 + d.dot(&d));
-    let mut k = M3::zero();
-    for i in 0..3 {
-        for j in 0..3 {
-            let id = if i == j { 2.0 } else { 0.0 };
-            k.0[i][j] = (c(id) + 0.5 * (d.0[i] * d.0[j])) * inv_denom;
+    let dw = d.0[0] * w[0] + d.0[1] * w[1] + d.0[2] * w[2];
+    let half_dw = 0.5 * dw;
+    let s = V3(core::array::from_fn(|i| {
+        (2.0 * w[i] + d.0[i] * half_dw) * inv_denom
+    }));
+    let et_s = sum.cross(&s);
+    core::array::from_fn(|i| {
+        if i < 3 {
+            0.5 * (uf.0[i] - et_s.0[i])
+        } else {
+            s.0[i - 3]
         }
-    }
-    let et = e.transpose();
-    let tl = et * k * e;
-    let tr_ = et * k;
-    let bl = k * e;
-    let mut x = zero6();
-    for i in 0..3 {
-        for j in 0..3 {
-            let id = if i == j { 0.5 } else { 0.0 };
-            x[i][j] = c(id) + 0.25 * tl.0[i][j];
-            x[i][3 + j] = -0.5 * tr_.0[i][j];
-            x[3 + i][j] = -0.5 * bl.0[i][j];
-            x[3 + i][3 + j] = k.0[i][j];
-        }
-    }
-    x
+    })
 }
 
 /// Task rows of the spatial coordinates: all six, or `[v_x, v_y, ω_z]`.
@@ -218,12 +237,9 @@ pub fn object_kinematics(pair: &Pair) -> ObjectKinematics {
     let p_o2 = tips[1].0 + r[1];
     let rot_o2 = tips[1].1 * g(1).1;
     let re = [effective(pair, &r[0]), effective(pair, &r[1])];
-    let b = blocks(&pair.distribution, &re);
+    let b = Blocks::new(&pair.distribution, &re);
     let tw = [task_input(pair, 4), task_input(pair, 5)];
-    let nu = vadd(
-        &mat_vec(&tr(&b.phi[0]), &tw[0]),
-        &mat_vec(&tr(&b.phi[1]), &tw[1]),
-    );
+    let nu = b.phi_t_times(&tw);
     let aq = vadd(
         &mat_vec(&tr(&b.psi[0]), &tw[0]),
         &mat_vec(&tr(&b.psi[1]), &tw[1]),
@@ -267,7 +283,7 @@ pub fn object_wrenches(pair: &Pair) -> ObjectWrenches {
     let eps = task_input(pair, 5);
     let jdqd = [task_input(pair, 6), task_input(pair, 7)];
     let re = [effective(pair, &r[0]), effective(pair, &r[1])];
-    let b = blocks(&pair.distribution, &re);
+    let b = Blocks::new(&pair.distribution, &re);
     let m = pair.object.mass;
     let k_c = rot_o * M3::from_f64(pair.object.inertia) * rot_o.transpose();
     let wd = V3([xdd[3], xdd[4], xdd[5]]);
@@ -287,12 +303,13 @@ pub fn object_wrenches(pair: &Pair) -> ObjectWrenches {
             y[i] = c(0.0);
         }
     }
+    let phi_y = b.phi_times(&y);
     let arm = |i: usize| {
         let lt = mat_vec(&tr(&b.l[i]), &xdd);
         let cen = w.cross(&re[i]).cross(&w);
         let acc: [Expr; 6] =
             core::array::from_fn(|k| lt[k] + if k < 3 { cen.0[k] } else { c(0.0) } - jdqd[i][k]);
-        let f = vadd(&mat_vec(&b.phi[i], &y), &mat_vec(&b.psi[i], &eps));
+        let f = vadd(&phi_y[i], &mat_vec(&b.psi[i], &eps));
         (restrict(pair, &acc), restrict(pair, &f))
     };
     let (a1, f1) = arm(0);

@@ -1,0 +1,209 @@
+//! The emitted object kernels (`PairConsts::object_kinematics`, `object_wrenches`) of every
+//! compiled-in pair against the runtime's dense generic formulas, on 2000 *arbitrary* tip states
+//! each (random tip rotations, positions and twists, not closure-consistent): on consistent
+//! states with the bundled symmetric grasps `r_1 + r_2 = 0`, which would hide errors in the
+//! orthogonal kind's `(LLᵀ)⁻¹` off that line. Plus two identities that need neither
+//! implementation: the contact wrenches balance the object, `Σ L_i f_ci = Y = Λẍ + [−m g; ω × K_c ω]`
+//! for any internal wrench `ε` (`LΦ = I`, `LΨ = 0`), and twists transported from one object twist,
+//! `t_i = L_iᵀ ẋ`, give `ν_obj = ẋ` and `A q̇ = 0` for any grasp vectors.
+//!
+//! Run with `cargo test --release --features all-pairs --test object_kernels`.
+
+mod support;
+
+use coopdyn_runtime::closed_chain::object::{generic_object_kinematics, generic_object_wrenches};
+use coopdyn_runtime::closed_chain::{PairConsts, TipStates};
+use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_runtime::reference::util::axis_angle;
+use nalgebra::{Matrix3, SVector, Vector3};
+use support::rel_err;
+
+const STATES: usize = 2000;
+/// Emitted (simplified, reassociated) and generic (dense nalgebra) forms of the same formulas.
+const TOL: f64 = 1e-12;
+
+fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
+}
+
+fn random_rotation(rng: &mut XorShift64) -> Matrix3<f64> {
+    let axis = Vector3::new(
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0),
+        rng.uniform(-1.0, 1.0),
+    );
+    let axis = if axis.norm() > 1e-3 {
+        axis.normalize()
+    } else {
+        Vector3::z()
+    };
+    axis_angle(&axis, rng.uniform(-3.1, 3.1))
+}
+
+fn random_task<const M: usize>(rng: &mut XorShift64, s: f64) -> SVector<f64, M> {
+    SVector::from_fn(|_, _| rng.uniform(-s, s))
+}
+
+/// Spatial index of task coordinate `i` (`[v_x, v_y, ω_z]` when planar).
+fn spatial<const M: usize>(i: usize) -> usize {
+    if M == 3 { [0, 1, 5][i] } else { i }
+}
+
+/// `L_i w` (wrench about the tip → the same wrench about the CM, `r` from tip to CM):
+/// `[f; n − r × f]`, from task coordinates to spatial ones.
+fn l_times<const M: usize>(r: &[f64; 3], w: &SVector<f64, M>) -> [f64; 6] {
+    let mut s = [0.0; 6];
+    for i in 0..M {
+        s[spatial::<M>(i)] = w[i];
+    }
+    let f = Vector3::new(s[0], s[1], s[2]);
+    let rf = Vector3::new(r[0], r[1], r[2]).cross(&f);
+    [s[0], s[1], s[2], s[3] - rf[0], s[4] - rf[1], s[5] - rf[2]]
+}
+
+/// `L_iᵀ ẋ` (object twist → tip twist): `[v − ω × r; ω]` (SPEC.md §3, `v_tip = v_c − ω × r_i`),
+/// in task coordinates.
+fn lt_times<const M: usize>(r: &[f64; 3], x: &SVector<f64, M>) -> SVector<f64, M> {
+    let mut s = [0.0; 6];
+    for i in 0..M {
+        s[spatial::<M>(i)] = x[i];
+    }
+    let w = Vector3::new(s[3], s[4], s[5]);
+    let wr = w.cross(&Vector3::new(r[0], r[1], r[2]));
+    let full = [s[0] - wr[0], s[1] - wr[1], s[2] - wr[2], s[3], s[4], s[5]];
+    SVector::from_fn(|i, _| full[spatial::<M>(i)])
+}
+
+fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
+    let model = &P::MODEL;
+    let mut rng = XorShift64::new(seed);
+    let (mut worst_kin, mut worst_wr, mut worst_balance, mut worst_transport) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..STATES {
+        let mut rot = [random_rotation(&mut rng), random_rotation(&mut rng)];
+        if model.planar {
+            // Planar tips turn about z only.
+            let a = [rng.uniform(-3.1, 3.1), rng.uniform(-3.1, 3.1)];
+            rot = a.map(|a| axis_angle(&Vector3::z(), a));
+        }
+        let rot_rows = [rows(&rot[0]), rows(&rot[1])];
+        let p: [[f64; 3]; 2] = core::array::from_fn(|_| {
+            core::array::from_fn(|k| {
+                if model.planar && k == 2 {
+                    0.0
+                } else {
+                    rng.uniform(-1.0, 1.0)
+                }
+            })
+        });
+        let twist: [SVector<f64, M>; 2] = [random_task(&mut rng, 1.0), random_task(&mut rng, 1.0)];
+        let tips = TipStates {
+            p: [&p[0], &p[1]],
+            rot: [&rot_rows[0], &rot_rows[1]],
+            twist: [&twist[0], &twist[1]],
+        };
+        let k = P::object_kinematics::<M>(&tips);
+        let kg = generic_object_kinematics::<P, M>(&tips);
+        let flat_k = |o: &coopdyn_runtime::closed_chain::ObjectKinematics<M>| -> Vec<f64> {
+            let mut v: Vec<f64> = o.r.iter().flatten().copied().collect();
+            v.extend(o.p_o);
+            v.extend(o.rot_o.iter().flatten());
+            v.extend(o.nu_obj.iter());
+            v.extend(o.a_qd.iter());
+            v.extend(o.closure_dp);
+            v.extend(o.closure_rot);
+            v
+        };
+        worst_kin = worst_kin.max(rel_err(&flat_k(&k), &flat_k(&kg)));
+
+        let xdd: SVector<f64, M> = random_task(&mut rng, 3.0);
+        let eps: SVector<f64, M> = random_task(&mut rng, 5.0);
+        let jdqd: [SVector<f64, M>; 2] = [random_task(&mut rng, 2.0), random_task(&mut rng, 2.0)];
+        let w = P::object_wrenches::<M>(&k, &xdd, &eps, [&jdqd[0], &jdqd[1]]);
+        let wg = generic_object_wrenches::<P, M>(&k, &xdd, &eps, [&jdqd[0], &jdqd[1]]);
+        let flat_w = |o: &coopdyn_runtime::closed_chain::ObjectWrenches<M>| -> Vec<f64> {
+            o.acc
+                .iter()
+                .chain(o.f.iter())
+                .flat_map(|v| v.iter().copied())
+                .collect()
+        };
+        worst_wr = worst_wr.max(rel_err(&flat_w(&w), &flat_w(&wg)));
+
+        // Σ L_i f_ci = Y, with Y from the object's Newton–Euler equations.
+        let (l1, l2) = (
+            l_times::<M>(&k.r[0], &w.f[0]),
+            l_times::<M>(&k.r[1], &w.f[1]),
+        );
+        let mut x6 = [0.0; 6];
+        let mut nu6 = [0.0; 6];
+        for i in 0..M {
+            x6[spatial::<M>(i)] = xdd[i];
+            nu6[spatial::<M>(i)] = k.nu_obj[i];
+        }
+        let rot_o = Matrix3::from_fn(|i, j| k.rot_o[i][j]);
+        let k_c = rot_o * Matrix3::from_fn(|i, j| model.object.inertia[i][j]) * rot_o.transpose();
+        let om = Vector3::new(nu6[3], nu6[4], nu6[5]);
+        let ang = k_c * Vector3::new(x6[3], x6[4], x6[5]) + om.cross(&(k_c * om));
+        let m = model.object.mass;
+        let g = model.gravity;
+        let y = [
+            m * (x6[0] - g[0]),
+            m * (x6[1] - g[1]),
+            m * (x6[2] - g[2]),
+            ang[0],
+            ang[1],
+            ang[2],
+        ];
+        let sum: Vec<f64> = (0..M)
+            .map(|i| l1[spatial::<M>(i)] + l2[spatial::<M>(i)])
+            .collect();
+        let y_task: Vec<f64> = (0..M).map(|i| y[spatial::<M>(i)]).collect();
+        worst_balance = worst_balance.max(rel_err(&sum, &y_task));
+
+        // Twists transported from one object twist: ν_obj recovers it, the closure rate is zero.
+        let xd: SVector<f64, M> = random_task(&mut rng, 1.0);
+        let moved = [lt_times::<M>(&k.r[0], &xd), lt_times::<M>(&k.r[1], &xd)];
+        let tips = TipStates {
+            p: [&p[0], &p[1]],
+            rot: [&rot_rows[0], &rot_rows[1]],
+            twist: [&moved[0], &moved[1]],
+        };
+        let kt = P::object_kinematics::<M>(&tips);
+        worst_transport = worst_transport.max(rel_err(kt.nu_obj.as_slice(), xd.as_slice()));
+        worst_transport = worst_transport.max(kt.a_qd.amax() / xd.amax());
+    }
+    assert!(
+        worst_kin <= TOL,
+        "{label}: object_kinematics vs generic {worst_kin:e}"
+    );
+    assert!(
+        worst_wr <= TOL,
+        "{label}: object_wrenches vs generic {worst_wr:e}"
+    );
+    assert!(
+        worst_balance <= TOL,
+        "{label}: Σ L_i f_ci vs Y {worst_balance:e}"
+    );
+    assert!(
+        worst_transport <= TOL,
+        "{label}: ν_obj / A q̇ of transported twists {worst_transport:e}"
+    );
+}
+
+macro_rules! pair {
+    ($feature:literal, $pair:ident) => {
+        #[cfg(feature = $feature)]
+        #[test]
+        fn $pair() {
+            use coopdyn_generated::$pair as generated;
+            const M: usize = if generated::MODEL.planar { 3 } else { 6 };
+            check::<generated::Kernels, M>(stringify!($pair), 0x0b1e_c700);
+        }
+    };
+}
+
+pair!("pair-ur5_pair", ur5_pair);
+pair!("pair-planar_pair", planar_pair);
+pair!("pair-dual_panda", dual_panda);
+pair!("pair-ur5_panda", ur5_panda);
