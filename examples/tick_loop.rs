@@ -2,7 +2,8 @@
 //! (`scripts/tick_instructions.sh` runs it under callgrind twice and prints instructions per tick:
 //! deterministic, unlike wall time on a shared machine).
 //!
-//! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS`
+//! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS` (environment:
+//! `STATES`, closure-consistent states cycled through, default 64; `SEED`, default 7).
 
 use coopdyn_runtime::closed_chain::dynamic::{TimedPart, closed_state_ring};
 
@@ -24,7 +25,17 @@ fn main() {
         eprintln!("error: no compiled-in pair `{name}` (build with --features all-pairs?)");
         std::process::exit(2);
     };
-    let states = match closed_state_ring(cc.model(), 64, 7) {
+    let states = match closed_state_ring(
+        cc.model(),
+        std::env::var("STATES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(64),
+        std::env::var("SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(7),
+    ) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

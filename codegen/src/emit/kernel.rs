@@ -96,7 +96,6 @@ pub fn emit(k: &Kernel) -> (TokenStream, OpCount) {
     let statements = b.statements;
     let tokens = quote! {
         #(#[doc = #doc])*
-        #[inline]
         #[allow(unused_variables)]
         pub fn #name(#(#params),*) -> #ret_ty {
             #statements
