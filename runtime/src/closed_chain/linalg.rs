@@ -139,10 +139,11 @@ fn odd_permutation(perm: &[usize]) -> bool {
 /// `perm[i]` is the original row now at row `i`. Returns the pivots' `(min |u_kk|, max |u_kk|,
 /// sign of Π u_kk negative, some pivot zero or not finite)`.
 ///
-/// Branch-free apart from the loop bounds: the pivot is chosen and the rows are swapped through
-/// selects, and the first steps are unrolled, so a 6×6 factorisation costs about what its
-/// arithmetic does (≈ 40 ns here, against ≈ 120 ns for the textbook loop with `swap` and an
-/// early exit). There is no early exit on a zero pivot: the caller flags the result instead.
+/// No store to a data-dependent address and no early exit: the pivot row is bubbled to row `k`
+/// while the column is searched ([`pivot_to_top`]), and the first steps are unrolled, so a 6×6
+/// factorisation costs about what its arithmetic does (≈ 40 ns here, against ≈ 120 ns for the
+/// textbook loop with `swap` and an early exit). A zero pivot does not stop the elimination: the
+/// caller flags the result instead.
 #[inline(always)]
 fn partial_pivot_lu<const R: usize, const C: usize>(
     a: &mut [[f64; C]; R],
@@ -151,16 +152,11 @@ fn partial_pivot_lu<const R: usize, const C: usize>(
     *perm = core::array::from_fn(|i| i);
     let (mut lo, mut hi, mut negative, mut bad) = (f64::INFINITY, 0.0f64, false, false);
     for_each_step!(C, |k| {
-        let (mut p, mut best) = (k, a[k][k].abs());
-        for (i, row) in a.iter().enumerate().skip(k + 1) {
-            let better = row[k].abs() > best;
-            best = select(better, row[k].abs(), best);
-            p = select(better, i, p);
-        }
+        pivot_to_top(a, perm, k);
+        let best = a[k][k].abs();
         bad |= !(best > 0.0 && best.is_finite());
         lo = lo.min(best);
         hi = hi.max(best);
-        swap_rows_select(a, perm, k, p);
         negative ^= a[k][k] < 0.0;
         eliminate_below(a, k);
     });
@@ -184,30 +180,35 @@ fn eliminate_below<const R: usize, const C: usize>(a: &mut [[f64; C]; R], k: usi
     a[k][k] = inv;
 }
 
-/// Swap rows `k` and `p ≥ k` of `a` (and entries `k`, `p` of `tag`) without a store to a
-/// data-dependent address: every row below `k` is rewritten through a select. A pivot swap
-/// through `a.swap(k, p)` stores to row `p`, which the next loads may alias; on random pivots that
-/// costs more than the arithmetic of a 6×6 elimination.
+/// Partial pivoting's row exchange without a store to a data-dependent address: rows `k+1..R` are
+/// compared in turn with row `k`, and a row whose column-`k` entry is larger in magnitude trades
+/// places with it (both rows, and their `tag`s, rewritten through selects). Row `k` ends up
+/// holding the first row of largest `|a_ik|`, as with a search and one swap; the other rows are
+/// permuted among themselves, which `tag` records. The selects depend on comparisons of the
+/// entries, not on an index: with a searched pivot index `p` and selects on `i == p`, LLVM turned
+/// the unrolled exchange into a jump table on `p`. (It may still compile these selects to a
+/// branch per comparison; forcing bit blends through an opaque mask was slower: 16.2 k → 18.1 k
+/// instructions per dual_panda tick.)
 #[inline(always)]
-fn swap_rows_select<const R: usize, const C: usize>(
+fn pivot_to_top<const R: usize, const C: usize>(
     a: &mut [[f64; C]; R],
     tag: &mut [usize; R],
     k: usize,
-    p: usize,
 ) {
-    let (row_k, tag_k) = (a[k], tag[k]);
-    let (mut row_p, mut tag_p) = (row_k, tag_k);
+    let (mut top, mut top_tag) = (a[k], tag[k]);
     for i in k + 1..R {
-        let hit = i == p;
+        let row = a[i];
+        let larger = row[k].abs() > top[k].abs();
         for j in 0..C {
-            row_p[j] = select(hit, a[i][j], row_p[j]);
-            a[i][j] = select(hit, row_k[j], a[i][j]);
+            a[i][j] = select(larger, top[j], row[j]);
+            top[j] = select(larger, row[j], top[j]);
         }
-        tag_p = select(hit, tag[i], tag_p);
-        tag[i] = select(hit, tag_k, tag[i]);
+        let t = tag[i];
+        tag[i] = select(larger, top_tag, t);
+        top_tag = select(larger, t, top_tag);
     }
-    a[k] = row_p;
-    tag[k] = tag_p;
+    a[k] = top;
+    tag[k] = top_tag;
 }
 
 /// Run `$body` for `$k = 0..$n`, the first eight steps written out: after inlining, each step's
