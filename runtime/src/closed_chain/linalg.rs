@@ -150,17 +150,19 @@ fn partial_pivot_lu<const R: usize, const C: usize>(
     perm: &mut [usize; R],
 ) -> (f64, f64, bool, bool) {
     *perm = core::array::from_fn(|i| i);
-    let (mut lo, mut hi, mut negative, mut bad) = (f64::INFINITY, 0.0f64, false, false);
+    let (mut lo, mut hi, mut negative) = (f64::INFINITY, 0.0f64, false);
+    // Sum of the pivot magnitudes: NaN or ∞ if any pivot is (min/max skip NaN).
+    let mut sum = 0.0;
     for_each_step!(C, |k| {
         pivot_to_top(a, perm, k);
         let best = a[k][k].abs();
-        bad |= !(best > 0.0 && best.is_finite());
         lo = lo.min(best);
         hi = hi.max(best);
+        sum += best;
         negative ^= a[k][k] < 0.0;
         eliminate_below(a, k);
     });
-    (lo, hi, negative, bad)
+    (lo, hi, negative, !(lo > 0.0 && sum.is_finite()))
 }
 
 /// Row `k`'s elimination step shared by [`Lu`] and [`NullLu`]: rows below `k` lose their column-`k`
