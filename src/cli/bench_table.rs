@@ -8,6 +8,9 @@ use super::print_line;
 use coopdyn_runtime::closed_chain::dynamic::{ArmKernel, TimedPart, closed_state_ring};
 use std::collections::BTreeMap;
 
+/// Rounds of the interleaved full-tick measurement (each one `ns_per_call`, best of 15 batches).
+const TICK_ROUNDS: usize = 5;
+
 /// Timings of the Pinocchio baseline (`pin_tick` output: `name   value ns` lines).
 #[derive(Clone, Debug, Default)]
 pub struct Baseline {
@@ -106,8 +109,9 @@ pub fn run(
     print_line(&format!(
         "Measured {} on {}, `cargo build --release` (no target-cpu flags); coopdyn and the \
          Pinocchio baseline (C++ -O3, `pin_tick`) run back to back. ns = mean per call of a \
-         batch cycling through {} closure-consistent states, best of 15 batches of ~5 ms (Pinocchio: best of 5 batches of 200000 calls); ratio = Pinocchio ns / \
-         coopdyn ns. Regenerate with `scripts/bench_table.sh`.",
+         batch cycling through {} closure-consistent states, best of 15 batches of ~5 ms (the full \
+         tick: best of {TICK_ROUNDS} such measurements, interleaved across the pairs; Pinocchio: best of 5 batches \
+         of 200000 calls); ratio = Pinocchio ns / coopdyn ns. Regenerate with `scripts/bench_table.sh`.",
         date.unwrap_or("(date not given)"),
         machine.unwrap_or("(machine not given)"),
         opts.states
@@ -119,10 +123,21 @@ pub fn run(
         .zip(coopdyn_generated::CLOSED_CHAINS.iter())
         .collect();
     order.sort_by_key(|(p, _)| p.name() != "ur5_pair");
-    for (pair, cc) in order {
+    let rings = order
+        .iter()
+        .map(|(_, cc)| closed_state_ring(cc.model(), opts.states.max(1), SEED))
+        .collect::<Result<Vec<_>, _>>()?;
+    // The full tick of every pair in interleaved rounds, best per pair: a shared machine's speed
+    // drifts over seconds, and the pairs' ticks are compared with each other.
+    let mut best_tick = vec![f64::INFINITY; order.len()];
+    for _ in 0..TICK_ROUNDS {
+        for (i, (_, cc)) in order.iter().enumerate() {
+            best_tick[i] = best_tick[i].min(ns_per_call(**cc, TimedPart::TrackTick, &rings[i])?);
+        }
+    }
+    for (((pair, cc), states), &tt) in order.into_iter().zip(&rings).zip(&best_tick) {
         let name = pair.name();
         let base = baselines.get(name);
-        let states = closed_state_ring(cc.model(), opts.states.max(1), SEED)?;
         let [n1, n2] = cc.dofs();
         print_line("")?;
         print_line(&format!(
@@ -193,7 +208,7 @@ pub fn run(
         }
         let mut parts = BTreeMap::new();
         for p in TimedPart::PAIR_PARTS {
-            parts.insert(p.name(), ns_per_call(*cc, p, &states)?);
+            parts.insert(p.name(), ns_per_call(*cc, p, states)?);
         }
         let tp = |p: TimedPart| parts.get(&p.name()).copied().unwrap_or(f64::NAN);
         for p in [
@@ -214,7 +229,6 @@ pub fn run(
             cell(paper),
             ratio(pt, paper, None)
         ))?;
-        let tt = tp(TimedPart::TrackTick);
         if base.is_none() {
             print_line(&format!(
                 "| **full tick (track_tick)** | – | **{tt:.1}** | | |"
@@ -232,7 +246,7 @@ pub fn run(
                 ratio(tt, paper, Some(9.0))
             ))?;
         }
-        let lat = Latency::of(&cc.bench_tick(&states, opts.iterations.max(1))?);
+        let lat = Latency::of(&cc.bench_tick(states, opts.iterations.max(1))?);
         print_line(&format!(
             "| full tick latency p50 / p99 / max over {} ticks (one clock reading each) | – | {:.0} / {:.0} / {:.0} | | |",
             opts.iterations, lat.p50, lat.p99, lat.max
