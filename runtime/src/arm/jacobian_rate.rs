@@ -86,6 +86,42 @@ pub fn jacobian_dot_times<const N: usize>(
     out
 }
 
+/// `J̇(q, q̇) n` for a null vector of the whole 6-row `J` (`J n = 0`): then the moving reference
+/// point adds nothing (`Σ n_c ω_c × ṗ = 0`) and `J̇ n = Σ_c [U_c, n_c J_c]` with
+/// `U_c = Σ_{i<c} q̇_i J_i`, i.e. `Σ_c (Ω_c × n_c ω_c; Ω_c × n_c v_c − n_c ω_c × V_c)`
+/// (`V_c = Σ_{i<c} q̇_i v_i`). No `ṗ` and nothing for column 0: about a quarter fewer operations
+/// than [`jacobian_dot_times`]. Only for `J n = 0` on all six rows (a planar task's null vector
+/// need not be one).
+#[inline]
+pub fn jacobian_dot_times_null<const N: usize>(
+    j: &[[f64; N]; 6],
+    qd: &[f64; N],
+    n: &[f64; N],
+) -> [f64; 6] {
+    let (mut omega, mut vel) = ([0.0; 3], [0.0; 3]);
+    let (mut r_v, mut r_w) = ([0.0; 3], [0.0; 3]);
+    for c in 0..N {
+        let v = [j[0][c], j[1][c], j[2][c]];
+        let w = [j[3][c], j[4][c], j[5][c]];
+        if c > 0 {
+            let a = [n[c] * w[0], n[c] * w[1], n[c] * w[2]];
+            let b = [n[c] * v[0], n[c] * v[1], n[c] * v[2]];
+            let wa = cross(omega, a);
+            let wb = cross(omega, b);
+            let av = cross(a, vel);
+            for r in 0..3 {
+                r_w[r] += wa[r];
+                r_v[r] += wb[r] - av[r];
+            }
+        }
+        for r in 0..3 {
+            omega[r] += qd[c] * w[r];
+            vel[r] += qd[c] * v[r];
+        }
+    }
+    [r_v[0], r_v[1], r_v[2], r_w[0], r_w[1], r_w[2]]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,6 +159,40 @@ mod tests {
         for r in 0..6 {
             assert!((jx[r] - (jd[r][0] * x[0] + jd[r][1] * x[1])).abs() < 1e-15);
         }
+    }
+
+    /// `jacobian_dot_times_null` equals `jacobian_dot_times` for null vectors of random 6×7
+    /// Jacobians built from random joint axes and points (revolute and prismatic columns).
+    #[test]
+    fn null_vector_form_matches_the_general_one() {
+        use crate::closed_chain::linalg::cofactor_null_vector;
+        let mut seed = 0x9e37_79b9_u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut worst = 0.0f64;
+        for t in 0..2000 {
+            let j = nalgebra::SMatrix::<f64, 6, 7>::from_fn(|r, c| {
+                let x = rnd();
+                if c == t % 7 && r >= 3 { 0.0 } else { x }
+            });
+            let Some(n) = cofactor_null_vector(&j) else {
+                continue;
+            };
+            let j6: [[f64; 7]; 6] = core::array::from_fn(|r| core::array::from_fn(|c| j[(r, c)]));
+            let qd: [f64; 7] = core::array::from_fn(|_| 2.0 * rnd());
+            let n: [f64; 7] = core::array::from_fn(|c| n[c]);
+            let general = jacobian_dot_times(&j6, &qd, &n);
+            let null = jacobian_dot_times_null(&j6, &qd, &n);
+            let scale = general.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for r in 0..6 {
+                worst = worst.max((general[r] - null[r]).abs() / scale);
+            }
+        }
+        assert!(worst < 1e-13, "worst relative difference {worst:e}");
     }
 
     /// A prismatic joint along x followed by a revolute joint about z: the slide moves the tip

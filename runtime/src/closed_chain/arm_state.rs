@@ -239,7 +239,12 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             // W = nᵀ with |n| = 1: Ẇ q̇ = ṅᵀ q̇, ṅ = −J⁺ J̇ n (the general formula below reduces
             // to this since ṅᵀn = 0 and (ZᵀZ)⁻¹ = 1). J̇ n without forming J̇.
             let n: [f64; N] = core::array::from_fn(|c| self.z[(c, 0)]);
-            let jdot_n = jacobian_rate::jacobian_dot_times(j6, &self.qd, &n);
+            // For a spatial task n is a null vector of all six rows of J.
+            let jdot_n = if M == 6 {
+                jacobian_rate::jacobian_dot_times_null(j6, &self.qd, &n)
+            } else {
+                jacobian_rate::jacobian_dot_times(j6, &self.qd, &n)
+            };
             let nd = -self.solve_task(&task_entries(&jdot_n));
             self.wdot_qd[0] = nd.dot(&qd);
             return;

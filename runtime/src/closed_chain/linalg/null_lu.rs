@@ -1,7 +1,6 @@
 //! Null vector and minimum-norm solves of an `M × (M + 1)` matrix from one LU of its transpose.
 
 use super::{odd_permutation, partial_pivot_lu};
-use core::hint::select_unpredictable as select;
 use nalgebra::{SMatrix, SVector};
 
 /// LU with partial pivoting of `Jᵀ` for an `M × (M + 1)` matrix `J` (an arm with one redundant
@@ -76,15 +75,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         }
         let k = out.cols[M];
         let flip = negative ^ odd_permutation(&out.cols[..M]) ^ (k % 2 == 1);
-        // Pivot position of every original column (the inverse of `cols`, without stores to
-        // data-dependent addresses).
-        out.pos = core::array::from_fn(|c| {
-            let mut at = 0;
-            for (i, &col) in out.cols.iter().enumerate() {
-                at = select(col == c, i, at);
-            }
-            at
-        });
+        out.pos = inverse_permutation(&out.cols);
         let v = SVector::<f64, N>::from_fn(|c, _| y[out.pos[c]]);
         let norm = libm::sqrt(v.dot(&v));
         if !(norm > 0.0 && norm.is_finite()) {
@@ -122,6 +113,20 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         let along = self.null.dot(&x);
         x - self.null * along
     }
+}
+
+/// The inverse of the permutation `cols` of `0..N` (`pos[cols[i]] = i`) without stores to
+/// computed addresses or a branch: position `i` is written into the 4-bit field `cols[i]` of one
+/// integer (N ≤ 16), then read back field by field. (Selects on `cols[i] == c` compiled to
+/// branches; a scatter `pos[cols[i]] = i` makes the following loads wait on the stores.)
+#[inline(always)]
+fn inverse_permutation<const N: usize>(cols: &[usize; N]) -> [usize; N] {
+    const { assert!(N <= 16, "inverse_permutation: at most 16 entries") };
+    let mut fields = 0u64;
+    for (i, &c) in cols.iter().enumerate() {
+        fields |= (i as u64) << (4 * (c % 16));
+    }
+    core::array::from_fn(|c| ((fields >> (4 * c)) & 0xF) as usize)
 }
 
 /// Unit generalised cross product of the `M` rows of an `M × (M + 1)` matrix: `n = c / |c|` with
