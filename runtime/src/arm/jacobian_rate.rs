@@ -166,13 +166,7 @@ mod tests {
     #[test]
     fn null_vector_form_matches_the_general_one() {
         use crate::closed_chain::linalg::cofactor_null_vector;
-        let mut seed = 0x9e37_79b9_u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_uniform_source(0x9e37_79b9_u64);
         let mut worst = 0.0f64;
         for t in 0..2000 {
             let j = nalgebra::SMatrix::<f64, 6, 7>::from_fn(|r, c| {

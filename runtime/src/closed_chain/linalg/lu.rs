@@ -103,15 +103,6 @@ impl<const N: usize> Lu<N> {
 mod tests {
     use super::*;
 
-    fn rnd_source(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
-
     /// Against nalgebra's partial-pivoting LU (the same pivot rule): solution, determinant and
     /// the pivots' ratio (a macro: nalgebra's LU needs concrete sizes).
     macro_rules! against_nalgebra {
@@ -137,7 +128,7 @@ mod tests {
 
     #[test]
     fn solves_like_a_textbook_lu() {
-        let mut rnd = rnd_source(0x5eed_1234);
+        let mut rnd = crate::test_uniform_source(0x5eed_1234);
         for _ in 0..2000 {
             against_nalgebra!(rnd, 1 2 3 6 7 9 12);
         }

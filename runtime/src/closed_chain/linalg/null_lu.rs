@@ -161,13 +161,7 @@ mod tests {
 
     #[test]
     fn cofactor_null_vector_matches_the_determinant_definition() {
-        let mut seed = 0x1234_5678_u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rnd = crate::test_uniform_source(0x1234_5678_u64);
         for _ in 0..2000 {
             let j6 = SMatrix::<f64, 6, 7>::from_fn(|_, _| rnd());
             let n = cofactor_null_vector(&j6).unwrap();
