@@ -117,16 +117,25 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
 
 /// The inverse of the permutation `cols` of `0..N` (`pos[cols[i]] = i`) without stores to
 /// computed addresses or a branch: position `i` is written into the 4-bit field `cols[i]` of one
-/// integer (N ≤ 16), then read back field by field. (Selects on `cols[i] == c` compiled to
-/// branches; a scatter `pos[cols[i]] = i` makes the following loads wait on the stores.)
+/// integer, then read back field by field. (Selects on `cols[i] == c` compiled to branches; a
+/// scatter `pos[cols[i]] = i` makes the following loads wait on the stores, so it serves only
+/// chains of more than 16 joints, which the fields cannot hold.)
 #[inline(always)]
 fn inverse_permutation<const N: usize>(cols: &[usize; N]) -> [usize; N] {
-    const { assert!(N <= 16, "inverse_permutation: at most 16 entries") };
+    if N > 16 {
+        let mut pos = [0; N];
+        for (i, &c) in cols.iter().enumerate() {
+            if let Some(p) = pos.get_mut(c) {
+                *p = i;
+            }
+        }
+        return pos;
+    }
     let mut fields = 0u64;
     for (i, &c) in cols.iter().enumerate() {
         fields |= (i as u64) << (4 * (c % 16));
     }
-    core::array::from_fn(|c| ((fields >> (4 * c)) & 0xF) as usize)
+    core::array::from_fn(|c| ((fields >> (4 * (c % 16))) & 0xF) as usize)
 }
 
 /// Unit generalised cross product of the `M` rows of an `M × (M + 1)` matrix: `n = c / |c|` with
@@ -157,6 +166,20 @@ mod tests {
             c[col] = if col % 2 == 0 { det } else { -det };
         }
         c / libm::sqrt(c.dot(&c))
+    }
+
+    #[test]
+    fn inverse_permutation_inverts() {
+        let cols = [3usize, 0, 6, 1, 5, 2, 4];
+        let pos = inverse_permutation(&cols);
+        for (i, &c) in cols.iter().enumerate() {
+            assert_eq!(pos[c], i);
+        }
+        let long: [usize; 20] = core::array::from_fn(|i| (7 * i + 3) % 20);
+        let pos = inverse_permutation(&long);
+        for (i, &c) in long.iter().enumerate() {
+            assert_eq!(pos[c], i);
+        }
     }
 
     #[test]
