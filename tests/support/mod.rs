@@ -1,6 +1,7 @@
 //! Shared helpers of the integration tests: random states, normwise relative errors.
 #![allow(dead_code)]
 
+use coopdyn_runtime::closed_chain::Config;
 use coopdyn_runtime::model::ArmModel;
 use coopdyn_runtime::reference::closure::XorShift64;
 
@@ -42,4 +43,16 @@ pub fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
         }
     }
     v
+}
+
+/// Closure not fatal: the status tests that move the state off the closure on purpose (limits,
+/// singular poses) still exercise the rest of the tick.
+pub const LAX: Config = Config {
+    closure_fatal: false,
+    ..Config::DEFAULT
+};
+
+/// Every entry finite.
+pub fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
 }
