@@ -11,6 +11,7 @@
 
 mod support;
 
+use coopdyn_runtime::closed_chain::linalg::task_index;
 use coopdyn_runtime::closed_chain::object::{generic_object_kinematics, generic_object_wrenches};
 use coopdyn_runtime::closed_chain::{PairConsts, TipStates};
 use coopdyn_runtime::reference::closure::XorShift64;
@@ -44,17 +45,12 @@ fn random_task<const M: usize>(rng: &mut XorShift64, s: f64) -> SVector<f64, M> 
     SVector::from_fn(|_, _| rng.uniform(-s, s))
 }
 
-/// Spatial index of task coordinate `i` (`[v_x, v_y, ω_z]` when planar).
-fn spatial<const M: usize>(i: usize) -> usize {
-    if M == 3 { [0, 1, 5][i] } else { i }
-}
-
 /// `L_i w` (wrench about the tip → the same wrench about the CM, `r` from tip to CM):
 /// `[f; n − r × f]`, from task coordinates to spatial ones.
 fn l_times<const M: usize>(r: &[f64; 3], w: &SVector<f64, M>) -> [f64; 6] {
     let mut s = [0.0; 6];
     for i in 0..M {
-        s[spatial::<M>(i)] = w[i];
+        s[task_index::<M>(i)] = w[i];
     }
     let f = Vector3::new(s[0], s[1], s[2]);
     let rf = Vector3::new(r[0], r[1], r[2]).cross(&f);
@@ -66,12 +62,12 @@ fn l_times<const M: usize>(r: &[f64; 3], w: &SVector<f64, M>) -> [f64; 6] {
 fn lt_times<const M: usize>(r: &[f64; 3], x: &SVector<f64, M>) -> SVector<f64, M> {
     let mut s = [0.0; 6];
     for i in 0..M {
-        s[spatial::<M>(i)] = x[i];
+        s[task_index::<M>(i)] = x[i];
     }
     let w = Vector3::new(s[3], s[4], s[5]);
     let wr = w.cross(&Vector3::new(r[0], r[1], r[2]));
     let full = [s[0] - wr[0], s[1] - wr[1], s[2] - wr[2], s[3], s[4], s[5]];
-    SVector::from_fn(|i, _| full[spatial::<M>(i)])
+    SVector::from_fn(|i, _| full[task_index::<M>(i)])
 }
 
 fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
@@ -138,8 +134,8 @@ fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
         let mut x6 = [0.0; 6];
         let mut nu6 = [0.0; 6];
         for i in 0..M {
-            x6[spatial::<M>(i)] = xdd[i];
-            nu6[spatial::<M>(i)] = k.nu_obj[i];
+            x6[task_index::<M>(i)] = xdd[i];
+            nu6[task_index::<M>(i)] = k.nu_obj[i];
         }
         let rot_o = Matrix3::from_fn(|i, j| k.rot_o[i][j]);
         let k_c = rot_o * Matrix3::from_fn(|i, j| model.object.inertia[i][j]) * rot_o.transpose();
@@ -156,9 +152,9 @@ fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
             ang[2],
         ];
         let sum: Vec<f64> = (0..M)
-            .map(|i| l1[spatial::<M>(i)] + l2[spatial::<M>(i)])
+            .map(|i| l1[task_index::<M>(i)] + l2[task_index::<M>(i)])
             .collect();
-        let y_task: Vec<f64> = (0..M).map(|i| y[spatial::<M>(i)]).collect();
+        let y_task: Vec<f64> = (0..M).map(|i| y[task_index::<M>(i)]).collect();
         worst_balance = worst_balance.max(rel_err(&sum, &y_task));
 
         // Twists transported from one object twist: ν_obj recovers it, the closure rate is zero.

@@ -135,7 +135,7 @@ pub fn run(
             best_tick[i] = best_tick[i].min(ns_per_call(**cc, TimedPart::TrackTick, &rings[i])?);
         }
     }
-    for (((pair, cc), states), &tt) in order.into_iter().zip(&rings).zip(&best_tick) {
+    for (((pair, cc), states), &best) in order.into_iter().zip(&rings).zip(&best_tick) {
         let name = pair.name();
         let base = baselines.get(name);
         let [n1, n2] = cc.dofs();
@@ -211,6 +211,8 @@ pub fn run(
             parts.insert(p.name(), ns_per_call(*cc, p, states)?);
         }
         let tp = |p: TimedPart| parts.get(&p.name()).copied().unwrap_or(f64::NAN);
+        // The parts' own track_tick measurement is one more round.
+        let tt = best.min(tp(TimedPart::TrackTick));
         for p in [
             TimedPart::State,
             TimedPart::TrackingCommand,

@@ -6,8 +6,9 @@
 //! distribution kind, weights, object mass and inertia and grasp offsets are literals, so the
 //! identity and zero blocks and the kind's structure fold away while the formulas are built; the
 //! orthogonal kind's dense `Φ = Lᵀ(LLᵀ)⁻¹` is applied as an operator, `(LLᵀ)⁻¹` through the
-//! closed form of its Schur complement `K = (2I + ½ddᵀ)/(4 + |d|²)`, `d = r1 − r2`. Planar pairs (SPEC.md §4) use the spatial formulas
-//! with the out-of-plane components zero, restricted to `[v_x, v_y, ω_z]`.
+//! closed form of its Schur complement `K = (2I + ½ddᵀ)/(4 + |d|²)`, `d = r1 − r2`. Planar pairs
+//! (SPEC.md §4) use the spatial formulas with the out-of-plane components zero, restricted to
+//! `[v_x, v_y, ω_z]`.
 
 use crate::model::{Distribution, Pair};
 use crate::sym::{Expr, M3, V3, c, input};
@@ -136,22 +137,17 @@ impl Blocks {
 fn lllt_inverse_times(r: &[V3; 2], u: &[Expr; 6]) -> [Expr; 6] {
     let d = r[0] - r[1];
     // Ē v = −(r_1 + r_2) × v, Ēᵀ v = (r_1 + r_2) × v.
-    let sum = V3([
-        r[0].0[0] + r[1].0[0],
-        r[0].0[1] + r[1].0[1],
-        r[0].0[2] + r[1].0[2],
-    ]);
+    let sum = r[0] + r[1];
     let uf = V3([u[0], u[1], u[2]]);
     let un = V3([u[3], u[4], u[5]]);
     let e_uf = sum.cross(&uf);
     // w = u_n − ½Ē u_f = u_n + ½(r_1 + r_2) × u_f.
-    let w: [Expr; 3] = core::array::from_fn(|i| un.0[i] + 0.5 * e_uf.0[i]);
+    let w = V3(core::array::from_fn(|i| un.0[i] + 0.5 * e_uf.0[i]));
     // s = K w = (2w + ½d(d·w))/(4 + |d|²), one division.
     let inv_denom = c(1.0) / (4.0 + d.dot(&d));
-    let dw = d.0[0] * w[0] + d.0[1] * w[1] + d.0[2] * w[2];
-    let half_dw = 0.5 * dw;
+    let half_dw = 0.5 * d.dot(&w);
     let s = V3(core::array::from_fn(|i| {
-        (2.0 * w[i] + d.0[i] * half_dw) * inv_denom
+        (2.0 * w.0[i] + d.0[i] * half_dw) * inv_denom
     }));
     let et_s = sum.cross(&s);
     core::array::from_fn(|i| {

@@ -141,7 +141,7 @@ fn odd_permutation(perm: &[usize]) -> bool {
 ///
 /// No store to a data-dependent address and no early exit: the pivot row is bubbled to row `k`
 /// while the column is searched ([`pivot_to_top`]), and the first steps are unrolled, so a 6×6
-/// factorisation costs about what its arithmetic does (≈ 40 ns here, against ≈ 120 ns for the
+/// factorisation costs about what its arithmetic does (≈ 45–60 ns here, against ≈ 120 ns for the
 /// textbook loop with `swap` and an early exit). A zero pivot does not stop the elimination: the
 /// caller flags the result instead.
 #[inline(always)]
