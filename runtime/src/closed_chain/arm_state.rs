@@ -36,6 +36,16 @@ pub enum Factor<const N: usize, const M: usize> {
     Damped(SMatrix<f64, N, M>),
 }
 
+impl<const N: usize, const M: usize> Factor<N, M> {
+    /// Nothing factorised yet, in the variant an arm with `N` joints and task dimension `M` uses
+    /// (one redundant joint: [`Factor::Null`]), so that the tick factorises in place.
+    pub const EMPTY: Self = if N == M + 1 {
+        Factor::Null(NullLu::NONE)
+    } else {
+        Factor::Singular
+    };
+}
+
 /// Per-arm quantities of one state (`K = N − M` redundant degrees).
 #[derive(Clone, Copy, Debug)]
 pub struct ArmState<const N: usize, const M: usize, const K: usize> {
@@ -89,7 +99,7 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         j: zeros(),
         jdqd: zeros(),
         twist: zeros(),
-        factor: Factor::Singular,
+        factor: Factor::EMPTY,
         z: zeros(),
         w: zeros(),
         wdot_qd: zeros(),
@@ -110,6 +120,18 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// is instead of moving a kilobyte-sized value around).
     #[inline(always)]
     pub fn update<A: Arm<N>>(&mut self, q: &[f64; N], qd: &[f64; N], cfg: &Config) {
+        self.update_factors::<A>(q, qd, cfg);
+        self.update_null_rate();
+    }
+
+    /// [`ArmState::update`] without its last step, [`ArmState::update_null_rate`], which the tick
+    /// runs later: for one redundant joint and a spatial task, `Ẇ q̇` is a chain of dependent
+    /// operations on the factorisation (`J̇ n`, a dot product with `J⁺ᵀq̇`) that only the control
+    /// law needs, so the tick puts the other arm's work and the object's kinematics in between,
+    /// for the processor to overlap with it. Every other field (and `Ẇ q̇` in every other case)
+    /// is final after this.
+    #[inline(always)]
+    pub fn update_factors<A: Arm<N>>(&mut self, q: &[f64; N], qd: &[f64; N], cfg: &Config) {
         let () = Self::CHECK;
         let st = self;
         st.q = *q;
@@ -121,7 +143,6 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         st.j = task_rows(&kin.jacobian);
         st.jdqd = task_entries(&kin.jacobian_dot_qd);
         st.twist = st.j * SVector::<f64, N>::from_fn(|i, _| qd[i]);
-        st.factor = Factor::Singular;
         st.z = SMatrix::zeros();
         st.w = SMatrix::zeros();
         st.wdot_qd = SVector::zeros();
@@ -147,9 +168,32 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             st.w = SMatrix::zeros();
             return;
         }
-        if K > 0 {
+        if K > 0 && !Self::LATE_NULL_RATE {
             st.null_rates(&kin.jacobian, &pivots[..K.min(N)]);
         }
+    }
+
+    /// `Ẇ q̇` is left to [`ArmState::update_null_rate`]: one redundant joint and a spatial task
+    /// (the stored task Jacobian is then the whole 6-row `J`; a planar task keeps three rows, and
+    /// `k ≥ 2` would have to keep the pivot columns as well).
+    const LATE_NULL_RATE: bool = K == 1 && M == 6;
+
+    /// The last step of [`ArmState::update`] after [`ArmState::update_factors`]: `Ẇ q̇ = ṅᵀq̇`
+    /// for one redundant joint and a spatial task (nothing in other cases, where
+    /// `update_factors` did it, nor when the factorisation failed or the damped fallback is in
+    /// use: `Ẇ q̇` stays zero).
+    #[inline(always)]
+    pub fn update_null_rate(&mut self) {
+        if !Self::LATE_NULL_RATE || !matches!(self.factor, Factor::Null(_)) {
+            return;
+        }
+        // The stored task Jacobian is the whole 6-row J here (M = 6).
+        let b = jacobian_rate::null_rate_columns_by(
+            |r, c| self.j.get((r, c)).copied().unwrap_or(0.0),
+            &self.qd,
+        );
+        let jdot_n = jacobian_rate::null_rate_times(&b, &self.null_vector());
+        self.set_null_rate(&jdot_n);
     }
 
     /// `k = 0` or `k ≥ 2`: LU of `T = [J; Zᵀ]`; `W` = rows `M..` of `T⁻¹` (one solve per redundant
@@ -185,7 +229,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// [`super::linalg::cofactor_null_vector`]) and minimum-norm solves, so `T⁻¹ = [J⁺, n]` needs
     /// no second factorisation and `W = nᵀ` exactly. `false` when J is rank deficient.
     fn factor_null(&mut self) -> bool {
-        self.factor = Factor::Null(NullLu::NONE);
+        // Factorised where it is kept; the placeholder only when the variant changes (every
+        // field is overwritten, so there is nothing to clear).
+        if !matches!(self.factor, Factor::Null(_)) {
+            self.factor = Factor::Null(NullLu::NONE);
+        }
         let Factor::Null(f) = &mut self.factor else {
             return false;
         };
@@ -231,22 +279,35 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         true
     }
 
+    /// `n` (`Z`'s one column) as an array.
+    fn null_vector(&self) -> [f64; N] {
+        core::array::from_fn(|c| self.z.get((c, 0)).copied().unwrap_or(0.0))
+    }
+
+    /// One redundant joint: `W = nᵀ` with `|n| = 1`, so `Ẇ q̇ = ṅᵀ q̇` with `ṅ = −J⁺ J̇ n` (the general
+    /// formula of [`ArmState::null_rates`] reduces to this since `ṅᵀn = 0` and `(ZᵀZ)⁻¹ = 1`):
+    /// `Ẇ q̇ = −q̇ᵀ J⁺ (J̇ n) = −(J⁺ᵀq̇) · J̇ n`, where the solve for `J⁺ᵀq̇` does not wait for `J̇ n`.
+    fn set_null_rate(&mut self, jdot_n: &[f64; 6]) {
+        let b = task_entries(jdot_n);
+        self.wdot_qd[0] = match &self.factor {
+            Factor::Null(f) => -f.pinv_transpose_times(&self.qd).dot(&b),
+            _ => -self.solve_task(&b).dot(&self.qd_vec()),
+        };
+    }
+
     /// `Ż` and `Ẇ q̇`, with `J̇` from the columns of the (6-row) tip Jacobian `j6`
     /// ([`jacobian_rate`]).
     fn null_rates(&mut self, j6: &[[f64; N]; 6], pivots: &[usize]) {
         let qd = self.qd_vec();
         if K == 1 {
-            // W = nᵀ with |n| = 1: Ẇ q̇ = ṅᵀ q̇, ṅ = −J⁺ J̇ n (the general formula below reduces
-            // to this since ṅᵀn = 0 and (ZᵀZ)⁻¹ = 1). J̇ n without forming J̇.
-            let n: [f64; N] = core::array::from_fn(|c| self.z[(c, 0)]);
-            // For a spatial task n is a null vector of all six rows of J.
+            // J̇ n without forming J̇; for a spatial task n is a null vector of all six rows.
+            let n = self.null_vector();
             let jdot_n = if M == 6 {
                 jacobian_rate::jacobian_dot_times_null(j6, &self.qd, &n)
             } else {
                 jacobian_rate::jacobian_dot_times(j6, &self.qd, &n)
             };
-            let nd = -self.solve_task(&task_entries(&jdot_n));
-            self.wdot_qd[0] = nd.dot(&qd);
+            self.set_null_rate(&jdot_n);
             return;
         }
         let jdot: SMatrix<f64, M, N> = task_rows(&jacobian_rate::jacobian_dot(j6, &self.qd));

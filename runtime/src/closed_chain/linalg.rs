@@ -115,6 +115,26 @@ pub fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
     a * theta
 }
 
+/// `Σ terms` added pairwise (a balanced tree): `⌈log₂ N⌉` dependent additions instead of `N − 1`.
+/// The terms of a dot product are ready together; a running sum would make each one wait for the
+/// previous addition (floating-point addition is not reassociated by the compiler).
+#[inline(always)]
+pub(crate) fn tree_sum<const N: usize>(terms: [f64; N]) -> f64 {
+    let mut t = terms;
+    let mut len = N;
+    while len > 1 {
+        let half = len / 2;
+        for i in 0..half {
+            t[i] = t[2 * i] + t[2 * i + 1];
+        }
+        if len % 2 == 1 {
+            t[half] = t[len - 1];
+        }
+        len = half + len % 2;
+    }
+    t.first().copied().unwrap_or(0.0)
+}
+
 mod lu;
 mod null_lu;
 pub use lu::Lu;
@@ -228,3 +248,26 @@ macro_rules! for_each_step {
     };
 }
 use for_each_step;
+
+#[cfg(test)]
+mod tests {
+    use super::tree_sum;
+
+    #[test]
+    fn tree_sum_adds_every_term_once() {
+        assert_eq!(tree_sum([0.0f64; 0]), 0.0);
+        assert_eq!(tree_sum([3.5]), 3.5);
+        // Distinct powers of two: any lost or doubled term changes the (exact) sum.
+        assert_eq!(
+            tree_sum(core::array::from_fn::<f64, 7, _>(|i| (1u32 << i) as f64)),
+            127.0
+        );
+        assert_eq!(
+            tree_sum(core::array::from_fn::<f64, 12, _>(|i| (1u32 << i) as f64)),
+            4095.0
+        );
+        // Pairwise: ((a + b) + (c + d)) + e, not a running sum.
+        let t = [1.0, 1e-16, 1e-16, 1e-16, 1e-16];
+        assert_eq!(tree_sum(t), (1.0 + 1e-16) + (1e-16 + 1e-16) + 1e-16);
+    }
+}

@@ -96,8 +96,9 @@ where
         if Self::BOUNDS.beyond_limits(q) {
             status |= Status::JOINT_LIMIT;
         }
-        ts.arm1.update::<A1>(&q1, &qd1, cfg);
-        ts.arm2.update::<A2>(&q2, &qd2, cfg);
+        // The null-space rates last (see `ArmState::update_factors`).
+        ts.arm1.update_factors::<A1>(&q1, &qd1, cfg);
+        ts.arm2.update_factors::<A2>(&q2, &qd2, cfg);
         let (arm1, arm2) = (&ts.arm1, &ts.arm2);
         let object = P::object_kinematics(&TipStates {
             p: [&arm1.p, &arm2.p],
@@ -120,6 +121,8 @@ where
             }
         };
         ts.status = assess(status, arm1, arm2, &closure, cfg);
+        ts.arm1.update_null_rate();
+        ts.arm2.update_null_rate();
         ts.object = object;
         ts.closure = closure;
     }

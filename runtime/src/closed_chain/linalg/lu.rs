@@ -79,7 +79,8 @@ impl<const N: usize> Lu<N> {
         }
         for i in (0..N).rev() {
             let mut s = x[i];
-            for j in i + 1..N {
+            // Latest unknown last (see `NullLu::factor`).
+            for j in (i + 1..N).rev() {
                 s -= self.lu[i][j] * x[j];
             }
             x[i] = s * self.lu[i][i];

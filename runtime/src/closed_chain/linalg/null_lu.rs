@@ -1,6 +1,6 @@
 //! Null vector and minimum-norm solves of an `M × (M + 1)` matrix from one LU of its transpose.
 
-use super::{odd_permutation, partial_pivot_lu};
+use super::{odd_permutation, partial_pivot_lu, tree_sum};
 use nalgebra::{SMatrix, SVector};
 
 /// LU with partial pivoting of `Jᵀ` for an `M × (M + 1)` matrix `J` (an arm with one redundant
@@ -22,6 +22,8 @@ pub struct NullLu<const M: usize, const N: usize> {
     pos: [usize; N],
     /// `n = c/|c|`, `c_j = (−1)^j det(J without column j)`.
     pub null: SVector<f64, N>,
+    /// `n` in pivot order (`null_pivot[i] = n[cols[i]]`).
+    null_pivot: [f64; N],
     /// `min |u_ii| / max |u_ii|` (0 when rank deficient).
     pub pivot_ratio: f64,
     /// `false` when `N ≠ M + 1`, J is rank deficient or not finite.
@@ -35,6 +37,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         cols: [0; N],
         pos: [0; N],
         null: SVector::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; 1])),
+        null_pivot: [0.0; N],
         pivot_ratio: 0.0,
         ok: false,
     };
@@ -68,30 +71,72 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         y[M] = 1.0;
         for i in (0..M).rev() {
             let mut s = -a[M][i];
-            for (r, yr) in y.iter().enumerate().take(M).skip(i + 1) {
-                s -= a[r][i] * yr;
+            // Latest unknown last: each step waits on one multiply-add, not on M − i of them.
+            for r in (i + 1..M).rev() {
+                s -= a[r][i] * y[r];
             }
             y[i] = s;
         }
         let k = out.cols[M];
         let flip = negative ^ odd_permutation(&out.cols[..M]) ^ (k % 2 == 1);
         out.pos = inverse_permutation(&out.cols);
-        let v = SVector::<f64, N>::from_fn(|c, _| y[out.pos[c]]);
-        let norm = libm::sqrt(v.dot(&v));
+        let norm = libm::sqrt(tree_sum(y.map(|v| v * v)));
         if !(norm > 0.0 && norm.is_finite()) {
             return;
         }
-        out.null = v * if flip { -1.0 / norm } else { 1.0 / norm };
+        let scale = if flip { -1.0 / norm } else { 1.0 / norm };
+        out.null_pivot = y.map(|v| v * scale);
+        out.null = SVector::from_fn(|c, _| out.null_pivot[out.pos[c]]);
         out.pivot_ratio = lo / hi;
         out.ok = true;
     }
 
     /// The minimum-norm solution `J⁺ b` of `J x = b`: the particular solution with `x_k = 0`
-    /// (`Uᵀ w = b` forward, `L₁ᵀ x₁ = w` backward), minus its component along the null vector.
+    /// ([`Self::particular`]), minus its component along the null vector.
     pub fn solve_min_norm(&self, b: &SVector<f64, M>) -> SVector<f64, N> {
         if !self.ok {
             return SVector::zeros();
         }
+        let z = self.particular(b);
+        let along = self.null_dot(&z);
+        SVector::from_fn(|c, _| z[self.pos[c]] - self.null[c] * along)
+    }
+
+    /// `J⁺ᵀ v = (JJᵀ)⁻¹ J v`, so that `vᵀ J⁺ b = (J⁺ᵀ v) · b` for any `b` with one solve that does
+    /// not wait for `b`. It solves `Jᵀ y = v − n (nᵀv)` (the part of `v` in the row space of
+    /// `J`, for which the system is consistent) with the first `M` rows of `P Jᵀ = L U`:
+    /// `L₁ w = (P v)₁` forward, `U y = w` backward. Zero when not factorised.
+    pub fn pinv_transpose_times(&self, v: &[f64; N]) -> SVector<f64, M> {
+        if !self.ok {
+            return SVector::zeros();
+        }
+        let a = &self.a;
+        let pv: [f64; N] = core::array::from_fn(|i| v.get(self.cols[i]).copied().unwrap_or(0.0));
+        let along = tree_sum(core::array::from_fn::<f64, N, _>(|i| {
+            self.null_pivot[i] * pv[i]
+        }));
+        let mut w = [0.0; M];
+        for i in 0..M {
+            let mut s = pv[i] - self.null_pivot[i] * along;
+            for (r, wr) in w.iter().enumerate().take(i) {
+                s -= a[i][r] * wr;
+            }
+            w[i] = s;
+        }
+        for i in (0..M).rev() {
+            let mut s = w[i];
+            for j in (i + 1..M).rev() {
+                s -= a[i][j] * w[j];
+            }
+            w[i] = s * a[i][i];
+        }
+        SVector::from_fn(|i, _| w[i])
+    }
+
+    /// The particular solution of `J x = b` with `x_k = 0`, in pivot order: `Uᵀ w = b` forward,
+    /// `L₁ᵀ x₁ = w` backward (each step's latest unknown last); `z[M] = 0`.
+    #[inline(always)]
+    fn particular(&self, b: &SVector<f64, M>) -> [f64; N] {
         let a = &self.a;
         let mut z = [0.0; N];
         for i in 0..M {
@@ -103,15 +148,20 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         }
         for i in (0..M).rev() {
             let mut s = z[i];
-            for (r, zr) in z.iter().enumerate().take(M).skip(i + 1) {
-                s -= a[r][i] * zr;
+            for r in (i + 1..M).rev() {
+                s -= a[r][i] * z[r];
             }
             z[i] = s;
         }
-        // z[M] = 0: the column left over takes no part in the particular solution.
-        let x = SVector::<f64, N>::from_fn(|c, _| z[self.pos[c]]);
-        let along = self.null.dot(&x);
-        x - self.null * along
+        z
+    }
+
+    /// `nᵀx` for `x` in pivot order.
+    #[inline(always)]
+    fn null_dot(&self, z: &[f64; N]) -> f64 {
+        tree_sum(core::array::from_fn::<f64, N, _>(|i| {
+            self.null_pivot[i] * z[i]
+        }))
     }
 }
 
@@ -201,6 +251,23 @@ mod tests {
             let pinv = j6.transpose() * (j6 * j6.transpose()).try_inverse().unwrap();
             assert!((x - pinv * b).amax() < 1e-10 * (pinv * b).amax().max(1.0));
         }
+        for _ in 0..500 {
+            let j6 = SMatrix::<f64, 6, 7>::from_fn(|_, _| rnd());
+            let v: [f64; 7] = core::array::from_fn(|_| rnd());
+            let y = NullLu::new(&j6).pinv_transpose_times(&v);
+            let dense = (j6 * j6.transpose()).try_inverse().unwrap() * (j6 * SVector::from(v));
+            assert!((y - dense).amax() < 1e-10 * dense.amax().max(1.0));
+            let j3 = SMatrix::<f64, 3, 4>::from_fn(|_, _| rnd());
+            let v: [f64; 4] = core::array::from_fn(|_| rnd());
+            let y = NullLu::new(&j3).pinv_transpose_times(&v);
+            let dense = (j3 * j3.transpose()).try_inverse().unwrap() * (j3 * SVector::from(v));
+            assert!((y - dense).amax() < 1e-10 * dense.amax().max(1.0));
+        }
+        let rank_deficient = NullLu::new(&SMatrix::<f64, 2, 3>::zeros());
+        assert_eq!(
+            rank_deficient.pinv_transpose_times(&[1.0; 3]),
+            SVector::<f64, 2>::zeros()
+        );
         assert!(cofactor_null_vector(&SMatrix::<f64, 2, 3>::zeros()).is_none());
         assert!(cofactor_null_vector(&SMatrix::<f64, 2, 4>::from_fn(|_, _| 1.0)).is_none());
     }
