@@ -16,8 +16,6 @@
 //! `J̇` kernel (smaller code for the same work). The generated `jacobian_dot` kernels are the
 //! independent check (`tests/trig_kernels.rs`).
 
-use crate::closed_chain::linalg::tree_sum;
-
 /// `a × b`.
 #[inline(always)]
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -89,61 +87,51 @@ pub fn jacobian_dot_times<const N: usize>(
 }
 
 /// `J̇(q, q̇) n` for a null vector of the whole 6-row `J` (`J n = 0`): then the moving reference
-/// point adds nothing (`Σ n_c ω_c × ṗ = 0`) and `J̇ n = Σ_c n_c B_c`, `B_c = [U_c, J_c]` with
-/// `U_c = Σ_{i<c} q̇_i J_i` ([`null_rate_columns`]). Only for `J n = 0` on all six rows (a planar
-/// task's null vector need not be one).
+/// point adds nothing (`Σ n_c ω_c × ṗ = 0`) and `J̇ n = Σ_c [U_c, n_c J_c]` with
+/// `U_c = Σ_{i<c} q̇_i J_i`, i.e. `Σ_c (Ω_c × n_c v_c − n_c ω_c × V_c; Ω_c × n_c ω_c)`
+/// (`Ω_c`, `V_c` the sums of `q̇_i ω_i`, `q̇_i v_i` over `i < c`). No `ṗ` and nothing for column 0:
+/// about a quarter fewer operations than [`jacobian_dot_times`]. Only for `J n = 0` on all six
+/// rows (a planar task's null vector need not be one).
 #[inline]
 pub fn jacobian_dot_times_null<const N: usize>(
     j: &[[f64; N]; 6],
     qd: &[f64; N],
     n: &[f64; N],
 ) -> [f64; 6] {
-    null_rate_times(&null_rate_columns(j, qd), n)
+    jacobian_dot_times_null_by(|r, c| j[r][c], qd, n)
 }
 
-/// `B = [B_0 … B_{N−1}]` (6×N, rows `[v; ω]` like `J`), `B_c = [U_c, J_c] = (Ω_c × v_c − ω_c × V_c;
-/// Ω_c × ω_c)` (`Ω_c`, `V_c` the sums of `q̇_i ω_i`, `q̇_i v_i` over `i < c`; `B_0 = 0`), so that
-/// `J̇ n = B n` ([`jacobian_dot_times_null`]). `B` does not depend on the null vector, so the
-/// tick's `J̇ n` waits on the null vector for one short product only. Computed row by row over
-/// the columns (the layout of `J`): ≈ 10 ns less per Panda arm than the column-by-column loop.
-#[inline]
-pub fn null_rate_columns<const N: usize>(j: &[[f64; N]; 6], qd: &[f64; N]) -> [[f64; N]; 6] {
-    null_rate_columns_by(|r, c| j[r][c], qd)
-}
-
-/// [`null_rate_columns`] with `J`'s entries `j(r, c)` from wherever it is stored.
+/// [`jacobian_dot_times_null`] with `J`'s entries `j(r, c)` read from wherever it is stored (the
+/// tick passes its stored task Jacobian instead of a copy). One pass over the columns, the
+/// prefix sums and the result in registers (a version that formed the n-independent columns
+/// `[U_c, J_c]` first and multiplied by `n` after was ≈ 400 instructions per dual_panda tick more).
 #[inline(always)]
-pub fn null_rate_columns_by<const N: usize>(
+pub fn jacobian_dot_times_null_by<const N: usize>(
     j: impl Fn(usize, usize) -> f64,
     qd: &[f64; N],
-) -> [[f64; N]; 6] {
-    let j: [[f64; N]; 6] = core::array::from_fn(|r| core::array::from_fn(|c| j(r, c)));
-    // Exclusive prefix sums V_c (rows 0..3 of `sums`) and Ω_c (rows 3..6).
-    let mut sums = [[0.0; N]; 6];
+    n: &[f64; N],
+) -> [f64; 6] {
+    let column = |c: usize| ([j(0, c), j(1, c), j(2, c)], [j(3, c), j(4, c), j(5, c)]);
+    let mut out = [0.0; 6];
+    if N == 0 {
+        return out;
+    }
+    let (v0, w0) = column(0);
+    let mut omega = [qd[0] * w0[0], qd[0] * w0[1], qd[0] * w0[2]];
+    let mut vel = [qd[0] * v0[0], qd[0] * v0[1], qd[0] * v0[2]];
     for c in 1..N {
-        for r in 0..6 {
-            sums[r][c] = sums[r][c - 1] + qd[c - 1] * j[r][c - 1];
+        let (v, w) = column(c);
+        let a = [n[c] * w[0], n[c] * w[1], n[c] * w[2]];
+        let b = [n[c] * v[0], n[c] * v[1], n[c] * v[2]];
+        let (wb, av, wa) = (cross(omega, b), cross(a, vel), cross(omega, a));
+        for r in 0..3 {
+            out[r] += wb[r] - av[r];
+            out[3 + r] += wa[r];
+            omega[r] += qd[c] * w[r];
+            vel[r] += qd[c] * v[r];
         }
     }
-    let (v, w) = (&j[..3], &j[3..]);
-    let (vel, om) = (&sums[..3], &sums[3..]);
-    let mut b = [[0.0; N]; 6];
-    for r in 0..3 {
-        let (y, z) = ((r + 1) % 3, (r + 2) % 3);
-        for c in 1..N {
-            let om_v = om[y][c] * v[z][c] - om[z][c] * v[y][c];
-            let w_vel = w[y][c] * vel[z][c] - w[z][c] * vel[y][c];
-            b[r][c] = om_v - w_vel;
-            b[3 + r][c] = om[y][c] * w[z][c] - om[z][c] * w[y][c];
-        }
-    }
-    b
-}
-
-/// `B n` for the `B` of [`null_rate_columns`].
-#[inline]
-pub fn null_rate_times<const N: usize>(b: &[[f64; N]; 6], n: &[f64; N]) -> [f64; 6] {
-    core::array::from_fn(|r| tree_sum(core::array::from_fn::<f64, N, _>(|c| n[c] * b[r][c])))
+    out
 }
 
 #[cfg(test)]

@@ -188,11 +188,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             return;
         }
         // The stored task Jacobian is the whole 6-row J here (M = 6).
-        let b = jacobian_rate::null_rate_columns_by(
+        let jdot_n = jacobian_rate::jacobian_dot_times_null_by(
             |r, c| self.j.get((r, c)).copied().unwrap_or(0.0),
             &self.qd,
+            &self.null_vector(),
         );
-        let jdot_n = jacobian_rate::null_rate_times(&b, &self.null_vector());
         self.set_null_rate(&jdot_n);
     }
 
