@@ -360,6 +360,20 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         }
     }
 
+    /// `J⁺ b + Z ξ`: the joint accelerations of the inverse-dynamics law for a task acceleration
+    /// `b` and null-space accelerations `ξ` (one redundant joint: a single pass,
+    /// [`NullLu::solve_min_norm_plus`]).
+    pub fn task_and_null_accel(
+        &self,
+        b: &SVector<f64, M>,
+        xi: &SVector<f64, K>,
+    ) -> SVector<f64, N> {
+        match &self.factor {
+            Factor::Null(f) if K == 1 => f.solve_min_norm_plus(b, xi[0]),
+            _ => self.solve_task(b) + self.z * xi,
+        }
+    }
+
     /// `J⁻¹` (N = M), `J⁺ = Jᵀ(JJᵀ)⁻¹` (N > M) or the damped inverse (see [`ArmState::damped`]),
     /// formed column by column (M solves); zero when singular.
     pub fn jpinv(&self) -> SMatrix<f64, N, M> {

@@ -154,8 +154,8 @@ where
         // Null-space motion Z_i ξ_i, ξ_i = τ_p,null,i − Ẇ_i q̇_i (nothing for K_i = 0).
         let xi1 = SVector::<f64, K1>::from_fn(|i, _| tau_p[M + i] - arm1.wdot_qd[i]);
         let xi2 = SVector::<f64, K2>::from_fn(|i, _| tau_p[M + K1 + i] - arm2.wdot_qd[i]);
-        let qdd1 = arm1.solve_task(&acc[0]) + arm1.z * xi1;
-        let qdd2 = arm2.solve_task(&acc[1]) + arm2.z * xi2;
+        let qdd1 = arm1.task_and_null_accel(&acc[0], &xi1);
+        let qdd2 = arm2.task_and_null_accel(&acc[1], &xi2);
         let id1 = A1::inverse_dynamics_trig(
             &arm1.q,
             &arm1.trig,

@@ -94,11 +94,18 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
     /// The minimum-norm solution `J⁺ b` of `J x = b`: the particular solution with `x_k = 0`
     /// ([`Self::particular`]), minus its component along the null vector.
     pub fn solve_min_norm(&self, b: &SVector<f64, M>) -> SVector<f64, N> {
+        self.solve_min_norm_plus(b, 0.0)
+    }
+
+    /// `J⁺ b + t n` (the solutions of `J x = b` are `J⁺ b` plus multiples of `n`): the particular
+    /// solution `x` with its component along `n` set to `t`, `x − n (nᵀx − t)`. Zero when not
+    /// factorised.
+    pub fn solve_min_norm_plus(&self, b: &SVector<f64, M>, t: f64) -> SVector<f64, N> {
         if !self.ok {
             return SVector::zeros();
         }
         let z = self.particular(b);
-        let along = self.null_dot(&z);
+        let along = self.null_dot(&z) - t;
         SVector::from_fn(|c, _| z[self.pos[c]] - self.null[c] * along)
     }
 
