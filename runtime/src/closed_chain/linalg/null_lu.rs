@@ -59,9 +59,14 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         if N != M + 1 {
             return;
         }
-        // J's column-major storage is Jᵀ row by row.
-        out.a = j.data.0;
-        let (lo, hi, negative, bad) = partial_pivot_lu(&mut out.a, &mut out.cols);
+        // J's column-major storage is Jᵀ row by row. Factorised in a local copy and stored after:
+        // in place in `self` every elimination step went through memory (dual_panda's tick was
+        // ≈ 65 ns slower, 290 instructions more).
+        let mut a = j.data.0;
+        let mut cols = [0; N];
+        let (lo, hi, negative, bad) = partial_pivot_lu(&mut a, &mut cols);
+        out.a = a;
+        out.cols = cols;
         if bad {
             return;
         }
