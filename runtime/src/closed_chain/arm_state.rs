@@ -306,13 +306,8 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     fn null_rates(&mut self, j6: &[[f64; N]; 6], pivots: &[usize]) {
         let qd = self.qd_vec();
         if K == 1 {
-            // J̇ n without forming J̇; for a spatial task n is a null vector of all six rows.
-            let n = self.null_vector();
-            let jdot_n = if M == 6 {
-                jacobian_rate::jacobian_dot_times_null(j6, &self.qd, &n)
-            } else {
-                jacobian_rate::jacobian_dot_times(j6, &self.qd, &n)
-            };
+            // A planar task (a spatial one is `update_null_rate`'s): J̇ n without forming J̇.
+            let jdot_n = jacobian_rate::jacobian_dot_times(j6, &self.qd, &self.null_vector());
             self.set_null_rate(&jdot_n);
             return;
         }
