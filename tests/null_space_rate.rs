@@ -1,13 +1,16 @@
 //! The null-space rate `Ẇ q̇` of every redundant arm of every compiled-in pair (one redundant
 //! joint, spatial task: `W = nᵀ`, `n` the unit cofactor null vector of `J`) against central
 //! differences of `W(q) q̇` along `q(t) = q + t q̇` (constant `q̇`, so `d/dt (W q̇) = Ẇ q̇`), on 1000
-//! random states per arm. `ArmState::new` runs what the tick runs (`update_factors`, then
-//! `update_null_rate`). Also `J⁺ᵀ q̇` from the factors (the solve the rate uses) by the residual
-//! of `Jᵀ y = q̇ − n nᵀq̇`. Nothing else checks `Ẇ q̇` independently: the paper form of the control law
-//! and the inverse-dynamics form take it from the same state, and the object's motion does not
-//! see the null-space coordinates.
+//! random states per arm (`ArmState::new`: `update_factors`, then `update_null_rate`); and the tick's
+//! own state (`ClosedChain::tick_state`, which runs `update_null_rate` for both arms after the
+//! object's kinematics) carrying the same `Ẇ q̇` as `ArmState::new`, bit for bit. Also `J⁺ᵀ q̇`
+//! from the factors (the solve the rate uses) by the residual of `Jᵀ y = q̇ − n nᵀq̇`. Nothing else
+//! checks `Ẇ q̇` independently: the paper form of the control law and the inverse-dynamics form take
+//! it from the same state, the closed-loop check cancels it, and the object's motion does not see
+//! the null-space coordinates.
 //!
 //! Run with `cargo test --release --features all-pairs --test null_space_rate`.
+#![cfg(any(feature = "pair-dual_panda", feature = "pair-ur5_panda"))]
 
 mod support;
 
@@ -76,6 +79,69 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
         "{label}: J⁺ᵀ q̇: residual of Jᵀ y = q̇ − n nᵀq̇ {worst_pinv_t:e}"
     );
 }
+
+/// The tick's state of pair `Cc` (arm 2 redundant; arm 1 too when `K1 = 1`) has the `Ẇ q̇` of
+/// `ArmState::new` on the same joints.
+macro_rules! tick_state_rate {
+    ($feature:literal, $test:ident, $pair:ident, $seed:literal) => {
+        #[cfg(feature = $feature)]
+        #[test]
+        fn $test() {
+            use coopdyn_generated::$pair as generated;
+            const N1: usize = generated::arm1::DOF;
+            const N2: usize = generated::arm2::DOF;
+            let cfg = Config::DEFAULT;
+            let mut rng = XorShift64::new($seed);
+            let mut redundant = 0;
+            for _ in 0..STATES {
+                let q1: [f64; N1] = random_q(&generated::arm1::MODEL, &mut rng)
+                    .try_into()
+                    .unwrap();
+                let q2: [f64; N2] = random_q(&generated::arm2::MODEL, &mut rng)
+                    .try_into()
+                    .unwrap();
+                let qd1: [f64; N1] = random_vec(N1, 2.0, &mut rng).try_into().unwrap();
+                let qd2: [f64; N2] = random_vec(N2, 2.0, &mut rng).try_into().unwrap();
+                let q: [f64; N1 + N2] =
+                    core::array::from_fn(|i| if i < N1 { q1[i] } else { q2[i - N1] });
+                let qd: [f64; N1 + N2] =
+                    core::array::from_fn(|i| if i < N1 { qd1[i] } else { qd2[i - N1] });
+                let ts = generated::ClosedChain::tick_state(&q, &qd, &cfg);
+                let a1 =
+                    ArmState::<N1, 6, { N1 - 6 }>::new::<generated::arm1::Kernels>(&q1, &qd1, &cfg);
+                let a2 =
+                    ArmState::<N2, 6, { N2 - 6 }>::new::<generated::arm2::Kernels>(&q2, &qd2, &cfg);
+                assert_eq!(
+                    ts.arm1.wdot_qd, a1.wdot_qd,
+                    "arm 1 at q = {q:?}, q̇ = {qd:?}"
+                );
+                assert_eq!(
+                    ts.arm2.wdot_qd, a2.wdot_qd,
+                    "arm 2 at q = {q:?}, q̇ = {qd:?}"
+                );
+                redundant += usize::from(a2.wdot_qd.iter().any(|w| *w != 0.0));
+            }
+            // The comparison is not between zeros.
+            assert!(
+                redundant > STATES / 2,
+                "only {redundant} states with a nonzero rate"
+            );
+        }
+    };
+}
+
+tick_state_rate!(
+    "pair-dual_panda",
+    dual_panda_tick_state,
+    dual_panda,
+    0x5a7e_0011
+);
+tick_state_rate!(
+    "pair-ur5_panda",
+    ur5_panda_tick_state,
+    ur5_panda,
+    0x5a7e_0012
+);
 
 macro_rules! redundant_arm {
     ($feature:literal, $test:ident, $pair:ident, $arm:ident, $seed:literal) => {

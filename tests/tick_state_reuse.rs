@@ -1,4 +1,5 @@
-//! The tick fills its state in place (`ClosedChain::tick_state_in`, `ArmState::update`): a state
+//! The tick fills its state in place (`ClosedChain::tick_state_in`: `ArmState::update_factors`, then
+//! `ArmState::update_null_rate`): a state
 //! reused from an earlier tick must come out exactly as a freshly built one, whatever the earlier
 //! tick left in it (a normal state, a damped or singular one, a non-finite input). Compared through
 //! the `Debug` text of the whole `TickState` (every field, every bit that prints).

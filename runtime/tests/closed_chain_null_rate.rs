@@ -18,7 +18,7 @@ use coopdyn_runtime::reference::XorShift64;
 /// The planar 5R fixture without its last link: one redundant joint for the planar task.
 const ARM_4: ArmModel = arm(
     at([1.2, 0.0, 0.0]),
-    (&JOINTS_5R).split_at(4).0,
+    JOINTS_5R.split_at(4).0,
     at([0.3, 0.0, 0.0]),
     at([0.25, 0.05, 0.0]),
 );

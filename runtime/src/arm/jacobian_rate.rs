@@ -11,9 +11,9 @@
 //! `ω̇_c = Ω_c × ω_c`,  `v̇_c = Ω_c × v_c + ω_c × S_c`.
 //!
 //! (For a revolute joint this is `(Ω × z) × (p − o) + z × (ṗ − ȯ)` rewritten with Jacobi's
-//! identity; for a prismatic one, `ω_c = 0` and `v̇_c = Ω × z`.) About 33 flops per joint, in a
-//! loop: the tick of a redundant arm uses it for the null-space rate instead of a straight-line
-//! `J̇` kernel (smaller code for the same work). The generated `jacobian_dot` kernels are the
+//! identity; for a prismatic one, `ω_c = 0` and `v̇_c = Ω × z`.) About 42 flops per column (three
+//! cross products and the two running sums): the tick of a redundant arm uses this for the
+//! null-space rate instead of a straight-line `J̇` kernel (smaller code for the same work). The generated `jacobian_dot` kernels are the
 //! independent check (`tests/trig_kernels.rs`).
 
 /// `a × b`.
@@ -90,7 +90,7 @@ pub fn jacobian_dot_times<const N: usize>(
 /// point adds nothing (`Σ n_c ω_c × ṗ = 0`) and `J̇ n = Σ_c [U_c, n_c J_c]` with
 /// `U_c = Σ_{i<c} q̇_i J_i`, i.e. `Σ_c (Ω_c × n_c v_c − n_c ω_c × V_c; Ω_c × n_c ω_c)`
 /// (`Ω_c`, `V_c` the sums of `q̇_i ω_i`, `q̇_i v_i` over `i < c`). No `ṗ` and nothing for column 0:
-/// about a quarter fewer operations than [`jacobian_dot_times`]. Only for `J n = 0` on all six
+/// about 54 flops per column against 60 for [`jacobian_dot_times`]. Only for `J n = 0` on all six
 /// rows (a planar task's null vector need not be one).
 #[inline]
 pub fn jacobian_dot_times_null<const N: usize>(

@@ -235,8 +235,9 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// [`super::linalg::cofactor_null_vector`]) and minimum-norm solves, so `T⁻¹ = [J⁺, n]` needs
     /// no second factorisation and `W = nᵀ` exactly. `false` when J is rank deficient.
     fn factor_null(&mut self) -> bool {
-        // Factorised where it is kept; the placeholder only when the variant changes (every
-        // field is overwritten, so there is nothing to clear).
+        // Factorised where it is kept; the placeholder only when the variant changes
+        // (`NullLu::factor` overwrites what its solves read; on failure `ok` is false, `null`
+        // zero, and the caller replaces the variant).
         if !matches!(self.factor, Factor::Null(_)) {
             self.factor = Factor::Null(NullLu::NONE);
         }
@@ -295,10 +296,13 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// `Ẇ q̇ = −q̇ᵀ J⁺ (J̇ n) = −(J⁺ᵀq̇) · J̇ n`, where the solve for `J⁺ᵀq̇` does not wait for `J̇ n`.
     fn set_null_rate(&mut self, jdot_n: &[f64; 6]) {
         let b = task_entries(jdot_n);
-        self.wdot_qd[0] = match &self.factor {
+        let rate = match &self.factor {
             Factor::Null(f) => -f.pinv_transpose_times(&self.qd).dot(&b),
             _ => -self.solve_task(&b).dot(&self.qd_vec()),
         };
+        if let Some(w) = self.wdot_qd.get_mut(0) {
+            *w = rate;
+        }
     }
 
     /// `Ż` and `Ẇ q̇`, with `J̇` from the columns of the (6-row) tip Jacobian `j6`
@@ -364,7 +368,9 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         xi: &SVector<f64, K>,
     ) -> SVector<f64, N> {
         match &self.factor {
-            Factor::Null(f) if K == 1 => f.solve_min_norm_plus(b, xi[0]),
+            Factor::Null(f) if K == 1 => {
+                f.solve_min_norm_plus(b, xi.get(0).copied().unwrap_or(0.0))
+            }
             _ => self.solve_task(b) + self.z * xi,
         }
     }

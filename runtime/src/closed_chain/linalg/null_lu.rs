@@ -51,7 +51,8 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         out
     }
 
-    /// [`NullLu::new`] in place (`self` is overwritten; where the tick keeps it).
+    /// [`NullLu::new`] in place, where the tick keeps it (what the solves read is overwritten; when
+    /// `ok` comes out false, `null` is zero and the other fields are not meaningful).
     pub fn factor(&mut self, j: &SMatrix<f64, M, N>) {
         let out = self;
         out.ok = false;
@@ -67,6 +68,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         let (lo, hi, negative, bad) = partial_pivot_lu(&mut a, &mut cols);
         out.a = a;
         out.cols = cols;
+        out.null = SVector::zeros();
         if bad {
             return;
         }
