@@ -110,8 +110,9 @@ pub fn run(
         "Measured {} on {}, `cargo build --release` (no target-cpu flags); coopdyn and the \
          Pinocchio baseline (C++ -O3, `pin_tick`) run back to back. ns = mean per call of a \
          batch cycling through {} closure-consistent states, best of 15 batches of ~5 ms (the full \
-         tick: best of {TICK_ROUNDS} such measurements, interleaved across the pairs; Pinocchio: best of 5 batches \
-         of 200000 calls); ratio = Pinocchio ns / coopdyn ns. Regenerate with `scripts/bench_table.sh`.",
+         tick: best of {TICK_ROUNDS} such measurements, interleaved across the pairs; Pinocchio: \
+         best of 5 batches of 200000 calls); ratio = Pinocchio ns / coopdyn ns. Regenerate with \
+         `scripts/bench_table.sh`.",
         date.unwrap_or("(date not given)"),
         machine.unwrap_or("(machine not given)"),
         opts.states

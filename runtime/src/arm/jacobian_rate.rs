@@ -13,8 +13,8 @@
 //! (For a revolute joint this is `(Ω × z) × (p − o) + z × (ṗ − ȯ)` rewritten with Jacobi's
 //! identity; for a prismatic one, `ω_c = 0` and `v̇_c = Ω × z`.) About 42 flops per column (three
 //! cross products and the two running sums): the tick of a redundant arm uses this for the
-//! null-space rate instead of a straight-line `J̇` kernel (smaller code for the same work). The generated `jacobian_dot` kernels are the
-//! independent check (`tests/trig_kernels.rs`).
+//! null-space rate instead of a straight-line `J̇` kernel (smaller code for the same work). The
+//! generated `jacobian_dot` kernels are the independent check (`tests/trig_kernels.rs`).
 
 /// `a × b`.
 #[inline(always)]

@@ -72,18 +72,9 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         if bad {
             return;
         }
-        let a = &out.a;
-        // Null vector in pivot order: L₁ᵀ y = −l₂, y_M = 1 (L₁ᵀ is unit upper triangular).
-        let mut y = [0.0; N];
-        y[M] = 1.0;
-        for i in (0..M).rev() {
-            let mut s = -a[M][i];
-            // Latest unknown last: each step waits on one multiply-add, not on M − i of them.
-            for r in (i + 1..M).rev() {
-                s -= a[r][i] * y[r];
-            }
-            y[i] = s;
-        }
+        // Null vector in pivot order: L₁ᵀ y = −l₂, y_M = 1.
+        let mut y: [f64; N] = core::array::from_fn(|i| if i < M { -out.a[M][i] } else { 1.0 });
+        solve_l1_transpose(&out.a, &mut y);
         let k = out.cols[M];
         let flip = negative ^ odd_permutation(&out.cols[..M]) ^ (k % 2 == 1);
         out.pos = inverse_permutation(&out.cols);
@@ -93,7 +84,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         }
         let scale = if flip { -1.0 / norm } else { 1.0 / norm };
         out.null_pivot = y.map(|v| v * scale);
-        out.null = SVector::from_fn(|c, _| out.null_pivot[out.pos[c]]);
+        out.null = SVector::from_fn(|c, _| at(&out.null_pivot, out.pos[c]));
         out.pivot_ratio = lo / hi;
         out.ok = true;
     }
@@ -113,7 +104,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
         }
         let z = self.particular(b);
         let along = self.null_dot(&z) - t;
-        SVector::from_fn(|c, _| z[self.pos[c]] - self.null[c] * along)
+        SVector::from_fn(|c, _| at(&z, self.pos[c]) - self.null[c] * along)
     }
 
     /// `J⁺ᵀ v = (JJᵀ)⁻¹ J v`, so that `vᵀ J⁺ b = (J⁺ᵀ v) · b` for any `b` with one solve that does
@@ -125,10 +116,8 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
             return SVector::zeros();
         }
         let a = &self.a;
-        let pv: [f64; N] = core::array::from_fn(|i| v.get(self.cols[i]).copied().unwrap_or(0.0));
-        let along = tree_sum(core::array::from_fn::<f64, N, _>(|i| {
-            self.null_pivot[i] * pv[i]
-        }));
+        let pv: [f64; N] = core::array::from_fn(|i| at(v, self.cols[i]));
+        let along = self.null_dot(&pv);
         let mut w = [0.0; M];
         for i in 0..M {
             let mut s = pv[i] - self.null_pivot[i] * along;
@@ -148,7 +137,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
     }
 
     /// The particular solution of `J x = b` with `x_k = 0`, in pivot order: `Uᵀ w = b` forward,
-    /// `L₁ᵀ x₁ = w` backward (each step's latest unknown last); `z[M] = 0`.
+    /// `L₁ᵀ x₁ = w` backward ([`solve_l1_transpose`]); `z[M] = 0`.
     #[inline(always)]
     fn particular(&self, b: &SVector<f64, M>) -> [f64; N] {
         let a = &self.a;
@@ -160,23 +149,39 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
             }
             z[i] = s * a[i][i];
         }
-        for i in (0..M).rev() {
-            let mut s = z[i];
-            for r in (i + 1..M).rev() {
-                s -= a[r][i] * z[r];
-            }
-            z[i] = s;
-        }
+        solve_l1_transpose(a, &mut z);
         z
     }
 
-    /// `nᵀx` for `x` in pivot order.
+    /// `nᵀx` for `x` in pivot order (pairwise sum: the terms are ready together).
     #[inline(always)]
     fn null_dot(&self, z: &[f64; N]) -> f64 {
         tree_sum(core::array::from_fn::<f64, N, _>(|i| {
             self.null_pivot[i] * z[i]
         }))
     }
+}
+
+/// `L₁ᵀ x = b` in place (`b` in `x[..M]`; `x[M]` is not read): back substitution with the unit
+/// upper triangular `L₁ᵀ` of the factors `a` (`L₁` below the diagonal of its first `M` rows),
+/// adding each step's latest unknown last, so a step waits on one multiply-add, not on `M − i`.
+/// Serves the null vector (`b = −l₂`) and the particular solutions.
+#[inline(always)]
+fn solve_l1_transpose<const M: usize, const N: usize>(a: &[[f64; M]; N], x: &mut [f64; N]) {
+    for i in (0..M).rev() {
+        let mut s = x[i];
+        for r in (i + 1..M).rev() {
+            s -= a[r][i] * x[r];
+        }
+        x[i] = s;
+    }
+}
+
+/// `x[i]`, 0 for an index out of range (the permutations' entries are in range by construction;
+/// this keeps the gathers free of a panic path).
+#[inline(always)]
+fn at<const N: usize>(x: &[f64; N], i: usize) -> f64 {
+    x.get(i).copied().unwrap_or(0.0)
 }
 
 /// The inverse of the permutation `cols` of `0..N` (`pos[cols[i]] = i`) without stores to
