@@ -19,7 +19,7 @@ fn states() -> usize {
 
 const KINDS: [Distribution; 4] = [
     Distribution::MasterSlave,
-    Distribution::Weighted { c: [0.3, 0.7] },
+    Distribution::Weighted { c: &[0.3, 0.7] },
     Distribution::Orthogonal,
     Distribution::NoSqueeze,
 ];

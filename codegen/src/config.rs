@@ -479,5 +479,5 @@ fn distribution(d: &DistributionToml, bad: &mut dyn FnMut(&str, String, &str)) -
         let msg = format!("c1 + c2 = {} + {} = {}, not 1", c[0], c[1], c[0] + c[1]);
         bad("distribution.c", msg, fix);
     }
-    Distribution::Weighted { c }
+    Distribution::Weighted { c: c.to_vec() }
 }

@@ -6,7 +6,20 @@
 
 use std::path::PathBuf;
 
-pub use coopdyn_runtime::model::{Distribution, Inertia, JointKind, Pose};
+pub use coopdyn_runtime::model::{Inertia, JointKind, Pose};
+
+/// How the object wrench is split between the arms (pair.toml `[distribution]`, SPEC.md §2, §5);
+/// the owned counterpart of `coopdyn_runtime::model::Distribution`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Distribution {
+    MasterSlave,
+    /// One weight per arm, `c_i ≥ 0`, `Σ c_i = 1`.
+    Weighted {
+        c: Vec<f64>,
+    },
+    Orthogonal,
+    NoSqueeze,
+}
 
 /// One actuated joint on an arm's path.
 #[derive(Clone, Debug, PartialEq)]

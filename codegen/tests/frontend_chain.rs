@@ -260,7 +260,10 @@ fn straight_pair_closes_at_home() {
     assert_eq!(pair.home.as_deref(), Some(&[0.0; 12][..]));
     assert_eq!(pair.arms[0].joints.len(), 6);
     assert_eq!(pair.inputs.len(), 2);
-    assert_eq!(pair.distribution, Distribution::Weighted { c: [0.5, 0.5] });
+    assert_eq!(
+        pair.distribution,
+        Distribution::Weighted { c: vec![0.5, 0.5] }
+    );
     assert_eq!(pair.gravity, [0.0, 0.0, -9.81], "default gravity");
     assert!(!pair.planar);
     let (dp, dr) = coopdyn_codegen::chain::closure_error(&pair.arms, &[0.0; 12]);

@@ -34,7 +34,7 @@ fn the_valid_file_parses_with_defaults() {
     assert_eq!(c.arms[0].grasp.rot, Pose::IDENTITY.rot, "missing rpy = 0");
     assert_eq!(c.object.mass, 1.0);
     assert_eq!(c.object.inertia[0][1], 0.0, "missing inertia entries are 0");
-    assert_eq!(c.distribution, Distribution::Weighted { c: [0.5, 0.5] });
+    assert_eq!(c.distribution, Distribution::Weighted { c: vec![0.5, 0.5] });
 }
 
 #[test]
@@ -424,7 +424,10 @@ fn distribution_kinds_and_weights() {
     expect(&e, FILE, "key 'c'", "negative or not finite", "c1, c2 >= 0");
     // Accepted: a zero share, and sums within 1e-9 of 1.
     let ok = parse(&with("kind = \"weighted\"\nc = [0.0, 1.0]")).expect("c_i = 0 allowed");
-    assert_eq!(ok.distribution, Distribution::Weighted { c: [0.0, 1.0] });
+    assert_eq!(
+        ok.distribution,
+        Distribution::Weighted { c: vec![0.0, 1.0] }
+    );
     assert!(parse(&with("kind = \"weighted\"\nc = [0.3, 0.7000000005]")).is_ok());
     assert!(parse(&with("kind = \"weighted\"\nc = [0.3, 0.700000002]")).is_err());
     for (k, want) in [

@@ -85,22 +85,26 @@ impl ArmModel {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Distribution {
     MasterSlave,
-    Weighted { c: [f64; 2] },
+    /// `c_i` ≥ 0, one per arm, `Σ c_i = 1`.
+    Weighted {
+        c: &'static [f64],
+    },
     Orthogonal,
     NoSqueeze,
 }
 
-/// The whole pair: both arms, the held object, gravity.
+/// The whole set of arms holding one object: the arms (N ≥ 2, in pair.toml order), the object,
+/// gravity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairModel {
     pub name: &'static str,
     pub gravity: [f64; 3],
     /// Task space `[v_x, v_y, ω_z]` instead of the spatial `[v; ω]` (SPEC.md §4).
     pub planar: bool,
-    pub arms: [ArmModel; 2],
+    pub arms: &'static [ArmModel],
     /// Object mass properties in the object CM frame (`com` is zero).
     pub object: Inertia,
     pub distribution: Distribution,
-    /// Joint positions (arm 1 then arm 2) where the chain closes, if pair.toml gives one.
+    /// Joint positions (arm 1's, then arm 2's, …) where the chain closes, if pair.toml gives one.
     pub home: Option<&'static [f64]>,
 }

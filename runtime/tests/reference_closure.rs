@@ -120,7 +120,9 @@ fn solve_closure_recovers_a_perturbed_home() {
 fn unreachable_closure_is_an_error() {
     // Move arm 2's base 100 m away: the chain cannot close.
     let mut pair = *pair_6r_6r(Distribution::MasterSlave);
-    pair.arms[1].base_pose.xyz[0] += 100.0;
+    let mut arms = pair.arms.to_vec();
+    arms[1].base_pose.xyz[0] += 100.0;
+    pair.arms = Box::leak(arms.into_boxed_slice());
     let opts = SampleOptions {
         max_iter: 30,
         attempts: 2,

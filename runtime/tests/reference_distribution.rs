@@ -62,7 +62,7 @@ fn no_squeeze_is_weighted_one_half() {
     let mut rng = XorShift64::new(2);
     let r = [rand_r(&mut rng), rand_r(&mut rng)];
     let a = distribution_matrices(&Distribution::NoSqueeze, &r, false).unwrap();
-    let b = distribution_matrices(&Distribution::Weighted { c: [0.5, 0.5] }, &r, false).unwrap();
+    let b = distribution_matrices(&Distribution::Weighted { c: &[0.5, 0.5] }, &r, false).unwrap();
     assert_eq!(a.m, b.m);
     assert_eq!(a.phi, b.phi);
     assert_eq!(a.psi, b.psi);
@@ -137,7 +137,7 @@ fn l_transpose_transports_the_object_twist_to_the_tips() {
 #[test]
 fn bad_weights_are_an_error() {
     let r = [Vector3::new(0.1, 0.0, 0.0), Vector3::new(-0.1, 0.0, 0.0)];
-    for c in [[0.5, 0.6], [f64::NAN, 0.5]] {
+    for c in [&[0.5, 0.6], &[f64::NAN, 0.5]] {
         assert!(matches!(
             distribution_matrices(&Distribution::Weighted { c }, &r, false),
             Err(ReferenceError::BadModel { .. })

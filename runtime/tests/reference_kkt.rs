@@ -338,7 +338,7 @@ fn massless_chain_is_singular_and_bad_inputs_are_errors() {
         }
     };
     let pair = PairModel {
-        arms: [massless(&base.arms[0]), massless(&base.arms[1])],
+        arms: Box::leak(Box::new([massless(&base.arms[0]), massless(&base.arms[1])])),
         object: Inertia {
             mass: 0.0,
             com: [0.0; 3],

@@ -88,7 +88,7 @@ impl Blocks {
             phi: Some([scale(&linv[0], c1), scale(&linv[1], c2)]),
             psi: [scale(&linv[0], -1.0), linv[1]],
         };
-        match *kind {
+        match kind {
             Distribution::MasterSlave => Blocks {
                 r: *r,
                 l,

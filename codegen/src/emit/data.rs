@@ -76,11 +76,11 @@ pub fn pair_model(pair: &Pair, arm_paths: &[TokenStream]) -> TokenStream {
     let g = v3(&pair.gravity);
     let planar = pair.planar;
     let object = inertia(&pair.object);
-    let distribution = match pair.distribution {
+    let distribution = match &pair.distribution {
         Distribution::MasterSlave => quote!(::coopdyn_runtime::model::Distribution::MasterSlave),
         Distribution::Weighted { c } => {
-            let (a, b) = (literal(c[0]), literal(c[1]));
-            quote!(::coopdyn_runtime::model::Distribution::Weighted { c: [#a, #b] })
+            let c = c.iter().map(|&x| literal(x));
+            quote!(::coopdyn_runtime::model::Distribution::Weighted { c: &[#(#c),*] })
         }
         Distribution::Orthogonal => quote!(::coopdyn_runtime::model::Distribution::Orthogonal),
         Distribution::NoSqueeze => quote!(::coopdyn_runtime::model::Distribution::NoSqueeze),
@@ -94,7 +94,7 @@ pub fn pair_model(pair: &Pair, arm_paths: &[TokenStream]) -> TokenStream {
     };
     quote! {
         ::coopdyn_runtime::model::PairModel {
-            name: #name, gravity: #g, planar: #planar, arms: [#(#arm_paths),*],
+            name: #name, gravity: #g, planar: #planar, arms: &[#(#arm_paths),*],
             object: #object, distribution: #distribution, home: #home,
         }
     }

@@ -38,8 +38,8 @@ pub const fn rev(name: &'static str, xyz: [f64; 3], axis: [f64; 3], b: Inertia) 
 pub const fn kind(k: u8) -> Distribution {
     match k {
         0 => Distribution::MasterSlave,
-        1 => Distribution::Weighted { c: [0.5, 0.5] },
-        2 => Distribution::Weighted { c: [0.3, 0.7] },
+        1 => Distribution::Weighted { c: &[0.5, 0.5] },
+        2 => Distribution::Weighted { c: &[0.3, 0.7] },
         3 => Distribution::Orthogonal,
         _ => Distribution::NoSqueeze,
     }
@@ -197,7 +197,7 @@ pub const fn pair(
     name: &'static str,
     gravity: [f64; 3],
     planar: bool,
-    arms: [ArmModel; 2],
+    arms: &'static [ArmModel],
     object: Inertia,
     k: u8,
     home: &'static [f64],

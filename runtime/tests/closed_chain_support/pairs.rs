@@ -21,7 +21,7 @@ impl<const K: u8> PairConsts for P66<K> {
         "p66",
         G_SPATIAL,
         false,
-        [ARM_6A, ARM_6B],
+        &[ARM_6A, ARM_6B],
         OBJECT,
         K,
         &HOME_66,
@@ -36,7 +36,7 @@ impl<const K: u8> PairConsts for P77<K> {
         "p77",
         G_SPATIAL,
         false,
-        [ARM_7A, ARM_7B],
+        &[ARM_7A, ARM_7B],
         OBJECT,
         K,
         &HOME_77,
@@ -51,7 +51,7 @@ impl<const K: u8> PairConsts for PSm<K> {
         "swain_morris",
         G_PLANAR,
         true,
-        [ARM_SM1, ARM_SM2],
+        &[ARM_SM1, ARM_SM2],
         OBJECT_SM,
         K,
         &HOME_SM,
@@ -62,7 +62,15 @@ pub type CcSm<const K: u8> = ClosedChain<PSm<K>, ArmSm1, ArmSm2, 3, 3, 6, 3, 3, 
 /// Planar 5R + 3R (arm 1 has two redundant degrees).
 pub struct P53<const K: u8>;
 impl<const K: u8> PairConsts for P53<K> {
-    const MODEL: PairModel = pair("p53", G_PLANAR, true, [ARM_5, ARM_3], OBJECT_P, K, &HOME_53);
+    const MODEL: PairModel = pair(
+        "p53",
+        G_PLANAR,
+        true,
+        &[ARM_5, ARM_3],
+        OBJECT_P,
+        K,
+        &HOME_53,
+    );
 }
 pub type Cc53<const K: u8> = ClosedChain<P53<K>, Arm5, Arm3, 5, 3, 8, 3, 5, 2, 0>;
 

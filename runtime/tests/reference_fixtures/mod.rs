@@ -186,7 +186,7 @@ pub fn closed_pair(
         name,
         gravity: [0.0, 0.0, -9.81],
         planar,
-        arms: [a1, a2],
+        arms: Box::leak(Box::new([a1, a2])),
         object,
         distribution,
         home: Some(leak(q_home)),
@@ -317,7 +317,7 @@ pub fn swain_morris(distribution: Distribution) -> &'static PairModel {
         name: "swain_morris",
         gravity: [0.0, -9.81, 0.0],
         planar: true,
-        arms: [a1, a2],
+        arms: Box::leak(Box::new([a1, a2])),
         object: diag_inertia(2.0, [0.0; 3], [0.1, 0.1, 0.5]),
         distribution,
         home: Some(leak(home)),
@@ -345,8 +345,8 @@ pub fn planar_4r_3r(distribution: Distribution) -> &'static PairModel {
 
 pub const KINDS: [Distribution; 5] = [
     Distribution::MasterSlave,
-    Distribution::Weighted { c: [0.5, 0.5] },
-    Distribution::Weighted { c: [0.3, 0.7] },
+    Distribution::Weighted { c: &[0.5, 0.5] },
+    Distribution::Weighted { c: &[0.3, 0.7] },
     Distribution::Orthogonal,
     Distribution::NoSqueeze,
 ];
