@@ -70,7 +70,7 @@ fn main() {
         // The plant: closed-chain forward dynamics (in firmware, send `tau` to the drives instead).
         let s = ClosedChain::state(&q, &qd, &cfg);
         let m = ClosedChain::matrices(&s);
-        let (qdd, _eps, fd_status) = ClosedChain::forward_dynamics(&m, &SVector::from(tau));
+        let (qdd, _eps, fd_status) = ClosedChain::forward_dynamics(&m, &tau);
         if fd_status.is_fatal() {
             eprintln!("step {step}: plant: {fd_status}");
             return;
@@ -84,6 +84,6 @@ fn main() {
     println!(
         "after 2 s: object z error {:.2e} m, closure error {:.2e} m",
         reference.p[2] - s.p_o[2],
-        s.closure.position
+        s.tick.closure.position
     );
 }

@@ -5,7 +5,7 @@
 //! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS` (environment:
 //! `STATES`, closure-consistent states cycled through, default 64; `SEED`, default 7).
 
-use coopdyn_runtime::closed_chain::dynamic::{TimedPart, closed_state_ring};
+use coopdyn_tools::registry::{TimedPart, closed_state_ring};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -18,7 +18,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let Some(cc) = coopdyn_generated::CLOSED_CHAINS
+    let Some(cc) = coopdyn_generated::PAIRS
         .iter()
         .find(|c| c.model().name == name)
     else {

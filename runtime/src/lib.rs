@@ -1,19 +1,14 @@
-//! coopdyn runtime: the types and traits users program against, status values, and (with the `std`
-//! feature) the generic numeric reference implementation and the simulator.
+//! coopdyn runtime: the `no_std` layer firmware links — the types and traits the generated kernels
+//! implement, the closed-chain layer they plug into, status values. The std tooling (reference
+//! implementation, simulator, registry and timing harness) is the `coopdyn-tools` crate.
 #![no_std]
 #![forbid(unsafe_code)]
-
-#[cfg(feature = "std")]
-extern crate std;
 
 pub mod arm;
 pub mod closed_chain;
 pub mod kernels;
 pub mod model;
 
-#[cfg(feature = "std")]
-pub mod reference;
-pub mod sim;
 
 /// Uniform numbers in [−1, 1) from a xorshift sequence, for the unit tests (the reference
 /// implementation's `XorShift64` needs `std`).

@@ -4,15 +4,15 @@
 //! `--table` prints the README's performance table instead (see `scripts/bench_table.sh`).
 //!
 //! Timing loops run inside the pair's monomorphised closed-chain code
-//! ([`ClosedChainDyn::bench_tick`], [`ClosedChainDyn::time_part`]): the registry is dynamic, the
-//! timed loop is not. Keep timings out of unit tests: they are noisy.
+//! ([`PairEntry::bench_tick`], [`PairEntry::time_part`]): the registry is dynamic, the timed loop
+//! is not. Keep timings out of unit tests: they are noisy.
 
 use super::print_line;
-use coopdyn_runtime::closed_chain::dynamic::{
-    ArmKernel, ClosedChainDyn, TimedPart, closed_state_ring, timer_overhead_ns,
-};
 use coopdyn_runtime::kernels::PairKernels;
-use coopdyn_runtime::reference::ClosedState;
+use coopdyn_tools::reference::ClosedState;
+use coopdyn_tools::registry::{
+    ArmKernel, PairEntry, TimedPart, closed_state_ring, timer_overhead_ns,
+};
 
 /// Seed of the state ring (fixed, so runs are comparable).
 pub const SEED: u64 = 0xC00D_D1A5;
@@ -64,7 +64,7 @@ impl Latency {
 /// best-of-batches method of the Pinocchio baseline; shorter, more batches, so a busy shared
 /// machine's preemptions are filtered out rather than averaged in).
 pub fn ns_per_call(
-    cc: &dyn ClosedChainDyn,
+    cc: &dyn PairEntry,
     part: TimedPart,
     states: &[ClosedState],
 ) -> Result<f64, String> {
@@ -90,15 +90,17 @@ pub fn ops(pair: &dyn PairKernels, arm: usize, kernel: ArmKernel) -> Option<usiz
 
 /// `coopdyn bench --pair NAME`.
 pub fn run(name: &str, opts: &Options) -> Result<(), String> {
-    let (pair, cc) = super::find_pair(name)?;
+    let cc = super::find_pair(name)?;
+    let pair = cc.kernels();
     let states = closed_state_ring(cc.model(), opts.states.max(1), SEED)?;
-    let [n1, n2] = cc.dofs();
+    let dofs: Vec<String> = cc.dofs().iter().map(|d| d.to_string()).collect();
     let samples = cc.bench_tick(&states, opts.iterations.max(1))?;
     let lat = Latency::of(&samples);
     let overhead = timer_overhead_ns();
     print_line(&format!(
-        "# pair {name} ({n1}+{n2} joints): track_tick (tracking wrapper included) timed one by one \
+        "# pair {name} ({} joints): track_tick (tracking wrapper included) timed one by one \
          over {} ticks cycling through {} closure-consistent states",
+        dofs.join("+"),
         samples.len(),
         states.len()
     ))?;
@@ -111,22 +113,20 @@ pub fn run(name: &str, opts: &Options) -> Result<(), String> {
     ))?;
     print_line("")?;
     print_line("# per-arm kernels (mean of a batch, best of 15; ops = generator operation count)")?;
-    print_line(&format!(
-        "{:<18} {:>7} {:>10} {:>7} {:>10}",
-        "kernel", "ops1", "ns1", "ops2", "ns2"
-    ))?;
+    let arms = cc.dofs().len();
+    let mut head = format!("{:<18}", "kernel");
+    for i in 1..=arms {
+        head.push_str(&format!(" {:>7} {:>10}", format!("ops{i}"), format!("ns{i}")));
+    }
+    print_line(&head)?;
     let fmt_ops = |o: Option<usize>| o.map_or_else(|| "-".to_string(), |n| n.to_string());
     for kernel in ArmKernel::ALL {
-        let t1 = ns_per_call(cc, TimedPart::Arm { arm: 0, kernel }, &states)?;
-        let t2 = ns_per_call(cc, TimedPart::Arm { arm: 1, kernel }, &states)?;
-        print_line(&format!(
-            "{:<18} {:>7} {:>10.1} {:>7} {:>10.1}",
-            kernel.name(),
-            fmt_ops(ops(pair, 0, kernel)),
-            t1,
-            fmt_ops(ops(pair, 1, kernel)),
-            t2
-        ))?;
+        let mut line = format!("{:<18}", kernel.name());
+        for arm in 0..arms {
+            let t = ns_per_call(cc, TimedPart::Arm { arm, kernel }, &states)?;
+            line.push_str(&format!(" {:>7} {:>10.1}", fmt_ops(ops(pair, arm, kernel)), t));
+        }
+        print_line(&line)?;
     }
     print_line("")?;
     print_line("# parts of the tick (mean of a batch, best of 15)")?;

@@ -5,7 +5,7 @@
 
 use super::bench::{Latency, Options, SEED, ns_per_call, ops};
 use super::print_line;
-use coopdyn_runtime::closed_chain::dynamic::{ArmKernel, TimedPart, closed_state_ring};
+use coopdyn_tools::registry::{ArmKernel, TimedPart, closed_state_ring};
 use std::collections::BTreeMap;
 
 /// Rounds of the interleaved full-tick measurement (each one `ns_per_call`, best of 15 batches).
@@ -119,30 +119,29 @@ pub fn run(
     ))?;
     let mut ticks: Vec<(String, f64)> = Vec::new();
     // The default 6-joint pair first: the others are compared with it.
-    let mut order: Vec<_> = coopdyn_generated::PAIRS
-        .iter()
-        .zip(coopdyn_generated::CLOSED_CHAINS.iter())
-        .collect();
-    order.sort_by_key(|(p, _)| p.name() != "ur5_pair");
+    let mut order: Vec<_> = coopdyn_generated::PAIRS.to_vec();
+    order.sort_by_key(|p| p.model().name != "ur5_pair");
     let rings = order
         .iter()
-        .map(|(_, cc)| closed_state_ring(cc.model(), opts.states.max(1), SEED))
+        .map(|cc| closed_state_ring(cc.model(), opts.states.max(1), SEED))
         .collect::<Result<Vec<_>, _>>()?;
     // The full tick of every pair in interleaved rounds, best per pair: a shared machine's speed
     // drifts over seconds, and the pairs' ticks are compared with each other.
     let mut best_tick = vec![f64::INFINITY; order.len()];
     for _ in 0..TICK_ROUNDS {
-        for (i, (_, cc)) in order.iter().enumerate() {
-            best_tick[i] = best_tick[i].min(ns_per_call(**cc, TimedPart::TrackTick, &rings[i])?);
+        for (i, cc) in order.iter().enumerate() {
+            best_tick[i] = best_tick[i].min(ns_per_call(*cc, TimedPart::TrackTick, &rings[i])?);
         }
     }
-    for (((pair, cc), states), &best) in order.into_iter().zip(&rings).zip(&best_tick) {
-        let name = pair.name();
+    for ((cc, states), &best) in order.into_iter().zip(&rings).zip(&best_tick) {
+        let pair = cc.kernels();
+        let name = cc.model().name;
         let base = baselines.get(name);
-        let [n1, n2] = cc.dofs();
+        let dofs: Vec<String> = cc.dofs().iter().map(|d| d.to_string()).collect();
         print_line("")?;
         print_line(&format!(
-            "#### {name} ({n1}+{n2} joints{})",
+            "#### {name} ({} joints{})",
+            dofs.join("+"),
             if base.is_some() {
                 ", Pinocchio tick baseline on the same URDF"
             } else if baselines
@@ -157,10 +156,10 @@ pub fn run(
         print_line("")?;
         print_line("| kernel | ops | ns | Pinocchio ns | ratio |")?;
         print_line("|---|---:|---:|---:|---:|")?;
-        for arm in 0..2 {
+        for arm in 0..cc.dofs().len() {
             let arm_base = baselines.get(&format!("{name}.arm{}", arm + 1)).or(base);
-            let t = |k: ArmKernel| ns_per_call(*cc, TimedPart::Arm { arm, kernel: k }, &states);
-            let o = |k: ArmKernel| ops(*pair, arm, k);
+            let t = |k: ArmKernel| ns_per_call(cc, TimedPart::Arm { arm, kernel: k }, states);
+            let o = |k: ArmKernel| ops(pair, arm, k);
             let ocell = |v: Option<usize>| v.map_or_else(|| "–".to_string(), |n| n.to_string());
             let mut times = BTreeMap::new();
             for k in ArmKernel::ALL {
@@ -209,7 +208,7 @@ pub fn run(
         }
         let mut parts = BTreeMap::new();
         for p in TimedPart::PAIR_PARTS {
-            parts.insert(p.name(), ns_per_call(*cc, p, states)?);
+            parts.insert(p.name(), ns_per_call(cc, p, states)?);
         }
         let tp = |p: TimedPart| parts.get(&p.name()).copied().unwrap_or(f64::NAN);
         // The parts' own track_tick measurement is one more round.

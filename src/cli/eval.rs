@@ -1,7 +1,7 @@
 //! `coopdyn eval --pair NAME`: the inspection interface tools outside Rust cross-check against.
 
-use coopdyn_runtime::closed_chain::dynamic::ClosedChainDyn;
-use coopdyn_runtime::kernels::{ArmKernels, PairKernels};
+use coopdyn_runtime::kernels::ArmKernels;
+use coopdyn_tools::registry::PairEntry;
 use serde_json::{Map, Value, json};
 use std::io::Read;
 
@@ -66,21 +66,23 @@ fn optional(
     }
 }
 
-/// The closed-chain keys of one state (issue 3): `r`, `L`, `Psi`, `M`, `Phi`, `A`, `Gamma`,
-/// `Upsilon`, `D`, `nu`; `control_tau` when the state has `nu_dot` and `eps`; `fd_qdd`, `fd_eps`
-/// when it has `tau`.
+/// The closed-chain keys of one state: `r`, `L`, `Psi`, `M`, `Phi`, `A`, `Gamma`, `Upsilon`, `D`,
+/// `nu`, De Pascali's `G`, `Abar`, `bbar`; `control_tau` when the state has `nu_dot` and `eps`;
+/// `fd_qdd`, `fd_eps` when it has `tau`. With N arms and task dimension M, `eps` has M(N − 1)
+/// entries and `nu_dot` Σ N_i − M(N − 1).
 fn closed_chain_values(
-    cc: &dyn ClosedChainDyn,
+    cc: &dyn PairEntry,
     state: &Value,
     index: usize,
     q: &[f64],
     qd: &[f64],
 ) -> Result<Map<String, Value>, String> {
-    let n12 = q.len();
+    let total = q.len();
     let m = cc.task_dim();
-    let nu_dot = optional(state, index, "nu_dot", n12 - m)?;
-    let eps = optional(state, index, "eps", m)?;
-    let tau = optional(state, index, "tau", n12)?;
+    let eps_len = m * (cc.dofs().len() - 1);
+    let nu_dot = optional(state, index, "nu_dot", total - eps_len)?;
+    let eps = optional(state, index, "eps", eps_len)?;
+    let tau = optional(state, index, "tau", total)?;
     let e = cc
         .evaluate(q, qd, nu_dot.as_deref(), eps.as_deref(), tau.as_deref())
         .map_err(|e| format!("state {index}: {e}"))?;
@@ -96,6 +98,9 @@ fn closed_chain_values(
         ("Upsilon", json!(e.upsilon)),
         ("D", json!(e.d)),
         ("nu", json!(e.nu)),
+        ("G", json!(e.g)),
+        ("Abar", json!(e.a_bar)),
+        ("bbar", json!(e.b_bar)),
         ("status", json!(e.status)),
     ] {
         out.insert(k.to_string(), v);
@@ -152,11 +157,8 @@ fn first_non_finite(v: &Value, path: &mut String) -> bool {
 }
 
 /// Evaluates `input` (the JSON text) for `pair`; the output JSON text.
-pub fn evaluate(
-    pair: &dyn PairKernels,
-    cc: &dyn ClosedChainDyn,
-    input: &str,
-) -> Result<String, String> {
+pub fn evaluate(cc: &dyn PairEntry, input: &str) -> Result<String, String> {
+    let pair = cc.kernels();
     let doc: Value =
         serde_json::from_str(input).map_err(|e| format!("stdin is not valid JSON: {e}"))?;
     let shape = "the input must be an object {\"states\": [{\"q\": [...], \"qd\": [...]}, ...]}";
@@ -211,11 +213,11 @@ pub fn evaluate(
 
 /// `coopdyn eval --pair NAME`: JSON states on stdin, the values on stdout.
 pub fn run(name: &str) -> Result<(), String> {
-    let (pair, cc) = super::find_pair(name)?;
+    let cc = super::find_pair(name)?;
     let mut input = String::new();
     std::io::stdin()
         .read_to_string(&mut input)
         .map_err(|e| format!("cannot read stdin: {e}"))?;
-    let text = evaluate(pair, cc, &input)?;
+    let text = evaluate(cc, &input)?;
     super::print_line(&text)
 }

@@ -11,18 +11,14 @@ pub mod scenario;
 pub mod scenario_report;
 pub mod simulate;
 
-use coopdyn_runtime::closed_chain::dynamic::ClosedChainDyn;
-use coopdyn_runtime::kernels::PairKernels;
+use coopdyn_tools::registry::PairEntry;
 
-/// The compiled-in pair called `name` (its kernels and its closed-chain layer), or an error
-/// listing the available ones.
-pub fn find_pair(
-    name: &str,
-) -> Result<(&'static dyn PairKernels, &'static dyn ClosedChainDyn), String> {
+/// The registry entry of the compiled-in pair called `name`, or an error listing the available
+/// ones.
+pub fn find_pair(name: &str) -> Result<&'static dyn PairEntry, String> {
     let pairs = coopdyn_generated::PAIRS;
-    let index = pairs.iter().position(|p| p.name() == name);
-    index.map(|i| (pairs[i], coopdyn_generated::CLOSED_CHAINS[i])).ok_or_else(|| {
-        let names: Vec<&str> = pairs.iter().map(|p| p.name()).collect();
+    pairs.iter().copied().find(|p| p.model().name == name).ok_or_else(|| {
+        let names: Vec<&str> = pairs.iter().map(|p| p.model().name).collect();
         format!("unknown pair '{name}' (compiled-in pairs: {}; add one with a `pair-<name>` feature or COOPDYN_PAIR)", names.join(", "))
     })
 }

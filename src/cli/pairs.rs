@@ -8,7 +8,10 @@ pub fn run() -> Result<(), String> {
         let dofs: Vec<String> = m.arms.iter().map(|a| a.joints.len().to_string()).collect();
         let dist = match m.distribution {
             Distribution::MasterSlave => "master_slave".to_string(),
-            Distribution::Weighted { c } => format!("weighted c = [{}, {}]", c[0], c[1]),
+            Distribution::Weighted { c } => {
+                let c: Vec<String> = c.iter().map(|x| x.to_string()).collect();
+                format!("weighted c = [{}]", c.join(", "))
+            }
             Distribution::Orthogonal => "orthogonal".to_string(),
             Distribution::NoSqueeze => "no_squeeze".to_string(),
         };

@@ -1,44 +1,11 @@
-//! The simulators of the compiled-in bundled pairs and the named scenarios.
+//! The named scenarios, and the simulator of a compiled-in pair.
 
-use coopdyn_runtime::sim::ControlHold;
-use coopdyn_runtime::sim::run::{PathKind, Scenario, SimDyn};
+use coopdyn_tools::sim::ControlHold;
+use coopdyn_tools::sim::run::{PathKind, Scenario, SimDyn};
 
-macro_rules! sims {
-    ($($feature:literal => $module:ident),* $(,)?) => {
-        /// The simulators of the bundled pairs compiled in (features `pair-<name>`).
-        pub fn simulators() -> Vec<&'static dyn SimDyn> {
-            #[allow(unused_mut)]
-            let mut v: Vec<&'static dyn SimDyn> = Vec::new();
-            $(
-                #[cfg(feature = $feature)]
-                {
-                    static SIM: coopdyn_generated::$module::ClosedChain =
-                        coopdyn_generated::$module::ClosedChain::INSTANCE;
-                    v.push(&SIM);
-                }
-            )*
-            v
-        }
-    };
-}
-
-sims!(
-    "pair-ur5_pair" => ur5_pair,
-    "pair-planar_pair" => planar_pair,
-    "pair-dual_panda" => dual_panda,
-    "pair-ur5_panda" => ur5_panda,
-);
-
-/// The simulator of the bundled pair `name`.
+/// The simulator of the compiled-in pair `name` (every pair of the registry has one).
 pub fn find_sim(name: &str) -> Result<&'static dyn SimDyn, String> {
-    let sims = simulators();
-    sims.iter().copied().find(|s| s.model().name == name).ok_or_else(|| {
-        let names: Vec<&str> = sims.iter().map(|s| s.model().name).collect();
-        format!(
-            "no simulator for pair '{name}' (bundled pairs compiled in: {}; enable one with --features pair-<name>)",
-            names.join(", ")
-        )
-    })
+    super::find_pair(name).map(|p| p as &dyn SimDyn)
 }
 
 /// Scenario names `coopdyn simulate` accepts.

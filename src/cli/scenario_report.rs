@@ -1,7 +1,7 @@
 //! What a run leaves behind: the summary numbers, the CSV and the PNG figures.
 
 use super::plots::{Line, PALETTE, Panel, figure};
-use coopdyn_runtime::sim::run::{Decoupling, Record};
+use coopdyn_tools::sim::run::{Decoupling, Record};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -43,8 +43,10 @@ pub fn summarize(rec: &Record) -> Summary {
         s.rot_max = s.rot_max.max(er);
         s.pos_final = ep;
         s.rot_final = er;
-        for i in 0..6 {
-            s.eps_max = s.eps_max.max((x.eps[i] - x.eps_d[i]).abs());
+        for (e, e_d) in x.eps.iter().zip(&x.eps_d) {
+            for i in 0..6 {
+                s.eps_max = s.eps_max.max((e[i] - e_d[i]).abs());
+            }
         }
         for i in 0..3 {
             s.closure_max[i] = s.closure_max[i].max(x.closure[i]);
@@ -112,15 +114,20 @@ pub fn write_csv(rec: &Record, path: &Path) -> Result<(), String> {
             head.push(format!("{pre}_{a}_{unit}"));
         }
     }
-    for pre in [
-        "err",
-        "eps",
-        "eps_d",
-        "f1_motion",
-        "f2_motion",
-        "f1_internal",
-        "f2_internal",
-    ] {
+    let arms = rec.arm_dofs.len();
+    let mut groups = vec!["err".to_string()];
+    for what in ["eps", "eps_d"] {
+        // One block per arm after the first (two arms: just `eps`, `eps_d`).
+        if arms == 2 {
+            groups.push(what.into());
+        } else {
+            groups.extend((2..=arms).map(|k| format!("{what}{k}")));
+        }
+    }
+    for what in ["motion", "internal"] {
+        groups.extend((1..=arms).map(|i| format!("f{i}_{what}")));
+    }
+    for pre in &groups {
         for a in ["fx", "fy", "fz", "nx", "ny", "nz"] {
             head.push(format!("{pre}_{a}"));
         }
@@ -149,9 +156,13 @@ pub fn write_csv(rec: &Record, path: &Path) -> Result<(), String> {
         push(&s.rot);
         push(&s.rot_d);
         push(&s.error);
-        push(&s.eps);
-        push(&s.eps_d);
-        for w in &s.wrench {
+        for w in s
+            .eps
+            .iter()
+            .chain(&s.eps_d)
+            .chain(&s.wrench_motion)
+            .chain(&s.wrench_internal)
+        {
             push(w);
         }
         push(&s.tau);
@@ -164,7 +175,7 @@ pub fn write_csv(rec: &Record, path: &Path) -> Result<(), String> {
     std::fs::write(path, out).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-fn series(rec: &Record, f: impl Fn(&coopdyn_runtime::sim::run::Sample) -> f64) -> Vec<(f64, f64)> {
+fn series(rec: &Record, f: impl Fn(&coopdyn_tools::sim::run::Sample) -> f64) -> Vec<(f64, f64)> {
     rec.samples.iter().map(|s| (s.t, f(s))).collect()
 }
 
@@ -261,9 +272,11 @@ pub fn write_figures(rec: &Record, dir: &Path, prefix: &str) -> Result<Vec<Strin
     files.push(f.display().to_string());
 
     // Joint torques.
-    let n_arm1 = rec.arm1_dof.min(rec.joints.len());
     let mut panels = Vec::new();
-    for (arm, range) in [(1, 0..n_arm1), (2, n_arm1..rec.joints.len())] {
+    let mut at = 0;
+    for (i, &dof) in rec.arm_dofs.iter().enumerate() {
+        let (arm, range) = (i + 1, at..(at + dof).min(rec.joints.len()));
+        at += dof;
         let lines = range
             .clone()
             .enumerate()
@@ -298,24 +311,25 @@ pub fn write_figures(rec: &Record, dir: &Path, prefix: &str) -> Result<Vec<Strin
         &[(3, "nx"), (4, "ny"), (5, "nz")]
     };
     let mut panels = Vec::new();
+    let arms = rec.arm_dofs.len();
     for (what, cs, unit) in [
         ("force", comps, "N"),
         ("moment about the tip", mcomps, "N m"),
     ] {
-        for arm in 0..2 {
+        for arm in 0..arms {
             let mut lines = Vec::new();
             for (k, &(c, cname)) in cs.iter().enumerate() {
                 lines.push(Line::new(
                     format!("{cname} motion ΦY"),
                     PALETTE[k],
                     false,
-                    series(rec, |s| s.wrench[arm][c]),
+                    series(rec, |s| s.wrench_motion.get(arm).map_or(0.0, |w| w[c])),
                 ));
                 lines.push(Line::new(
                     format!("{cname} internal Ψε"),
                     PALETTE[k],
                     true,
-                    series(rec, |s| s.wrench[2 + arm][c]),
+                    series(rec, |s| s.wrench_internal.get(arm).map_or(0.0, |w| w[c])),
                 ));
             }
             panels.push(Panel::new(
@@ -331,33 +345,41 @@ pub fn write_figures(rec: &Record, dir: &Path, prefix: &str) -> Result<Vec<Strin
         &title("contact wrenches f_ci = Φ_i Y (solid) + Ψ_i ε (dashed)"),
         "time (s)",
         &panels,
-        2,
+        arms,
     )?;
     files.push(f.display().to_string());
 
-    // ε vs its reference.
+    // ε vs its reference, one column per block (arm k against arm 1).
+    let blocks = arms.saturating_sub(1);
     let mut panels = Vec::new();
     for (what, cs, unit) in [("force part", comps, "N"), ("moment part", mcomps, "N m")] {
-        let mut lines = Vec::new();
-        for (k, &(c, cname)) in cs.iter().enumerate() {
-            lines.push(Line::new(
-                format!("ε {cname}"),
-                PALETTE[k],
-                false,
-                series(rec, |s| s.eps[c]),
-            ));
-            lines.push(Line::new(
-                format!("ε_d {cname}"),
-                PALETTE[k + 3],
-                true,
-                series(rec, |s| s.eps_d[c]),
+        for b in 0..blocks {
+            let mut lines = Vec::new();
+            for (k, &(c, cname)) in cs.iter().enumerate() {
+                lines.push(Line::new(
+                    format!("ε {cname}"),
+                    PALETTE[k],
+                    false,
+                    series(rec, |s| s.eps.get(b).map_or(0.0, |e| e[c])),
+                ));
+                lines.push(Line::new(
+                    format!("ε_d {cname}"),
+                    PALETTE[k + 3],
+                    true,
+                    series(rec, |s| s.eps_d.get(b).map_or(0.0, |e| e[c])),
+                ));
+            }
+            let block = if blocks > 1 {
+                format!(" (arm {} against arm 1)", b + 2)
+            } else {
+                String::new()
+            };
+            panels.push(Panel::new(
+                format!("internal wrench ε{block}, {what}: plant (solid) vs reference (dashed)"),
+                format!("ε ({unit})"),
+                lines,
             ));
         }
-        panels.push(Panel::new(
-            format!("internal wrench ε, {what}: plant (solid) vs reference (dashed)"),
-            format!("ε ({unit})"),
-            lines,
-        ));
     }
     let f = name("internal_wrench.png");
     figure(
@@ -365,7 +387,7 @@ pub fn write_figures(rec: &Record, dir: &Path, prefix: &str) -> Result<Vec<Strin
         &title("internal wrench parameter ε"),
         "time (s)",
         &panels,
-        1,
+        blocks.max(1),
     )?;
     files.push(f.display().to_string());
     Ok(files)
@@ -476,17 +498,17 @@ pub fn write_decoupling_figure(
             format!("ε {n}"),
             PALETTE[k],
             false,
-            series(&d.loaded, |s| s.eps[c]),
+            series(&d.loaded, |s| s.eps.first().map_or(0.0, |e| e[c])),
         ));
         lines.push(Line::new(
             format!("ε_d {n}"),
             PALETTE[k + 3],
             true,
-            series(&d.loaded, |s| s.eps_d[c]),
+            series(&d.loaded, |s| s.eps_d.first().map_or(0.0, |e| e[c])),
         ));
     }
     let p3 = Panel::new(
-        "loaded run: internal force ε (plant, solid) vs reference (dashed)",
+        "loaded run: internal force ε (arm 2 against arm 1; plant, solid) vs reference (dashed)",
         "ε (N)",
         lines,
     );

@@ -6,8 +6,8 @@ use super::scenario::{self, DECOUPLING_LOAD};
 use super::scenario_report::{
     summarize, summary_lines, write_csv, write_decoupling_figure, write_figures,
 };
-use coopdyn_runtime::sim::ControlHold;
-use coopdyn_runtime::sim::run::{Decoupling, Record, Scenario, SimDyn, decoupling};
+use coopdyn_tools::sim::ControlHold;
+use coopdyn_tools::sim::run::{Decoupling, Record, Scenario, SimDyn, decoupling};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 

@@ -46,6 +46,29 @@ impl<const N: usize, const M: usize> Factor<N, M> {
     };
 }
 
+/// An arm's tip at one state: the part of [`ArmState`] that does not depend on the arm's size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TipState<const M: usize> {
+    /// Tip origin, world frame.
+    pub p: [f64; 3],
+    /// World ← tip rotation.
+    pub rot: [[f64; 3]; 3],
+    /// Tip twist `J q̇` (task coordinates).
+    pub twist: SVector<f64, M>,
+    /// Task `J̇ q̇` (classical tip acceleration at `q̈ = 0`).
+    pub jdqd: SVector<f64, M>,
+}
+
+impl<const M: usize> TipState<M> {
+    /// All zero (a placeholder).
+    pub const ZERO: Self = TipState {
+        p: [0.0; 3],
+        rot: [[0.0; 3]; 3],
+        twist: zeros(),
+        jdqd: zeros(),
+    };
+}
+
 /// Per-arm quantities of one state (`K = N − M` redundant degrees).
 #[derive(Clone, Copy, Debug)]
 pub struct ArmState<const N: usize, const M: usize, const K: usize> {
@@ -55,16 +78,10 @@ pub struct ArmState<const N: usize, const M: usize, const K: usize> {
     pub qd: [f64; N],
     /// `sin q`, `cos q` (computed once, shared by every kernel of the tick).
     pub trig: crate::arm::Trig<N>,
-    /// Tip origin, world frame.
-    pub p: [f64; 3],
-    /// World ← tip rotation.
-    pub rot: [[f64; 3]; 3],
+    /// Tip pose, twist and `J̇ q̇` (what the object side of the chain reads).
+    pub tip: TipState<M>,
     /// Task Jacobian (M×N; rows `[v; ω]` or `[v_x, v_y, ω_z]`).
     pub j: SMatrix<f64, M, N>,
-    /// Task `J̇ q̇`.
-    pub jdqd: SVector<f64, M>,
-    /// Tip twist `J q̇` (task coordinates).
-    pub twist: SVector<f64, M>,
     /// The factorisation the solves use ([`ArmState::solve_task`]); [`ArmState::jpinv`] forms
     /// `J⁺` when the matrices are wanted.
     pub factor: Factor<N, M>,
@@ -94,11 +111,8 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
             sin: [0.0; N],
             cos: [1.0; N],
         },
-        p: [0.0; 3],
-        rot: [[0.0; 3]; 3],
+        tip: TipState::ZERO,
         j: zeros(),
-        jdqd: zeros(),
-        twist: zeros(),
         factor: Factor::EMPTY,
         z: zeros(),
         w: zeros(),
@@ -138,11 +152,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         st.qd = *qd;
         st.trig = A::trig(q);
         let kin = A::tip_kinematics_trig(q, &st.trig, qd);
-        st.p = kin.p;
-        st.rot = kin.rot;
+        st.tip.p = kin.p;
+        st.tip.rot = kin.rot;
         st.j = task_rows(&kin.jacobian);
-        st.jdqd = task_entries(&kin.jacobian_dot_qd);
-        st.twist = st.j * SVector::<f64, N>::from_fn(|i, _| qd[i]);
+        st.tip.jdqd = task_entries(&kin.jacobian_dot_qd);
+        st.tip.twist = st.j * SVector::<f64, N>::from_fn(|i, _| qd[i]);
         if K != 1 {
             // With the old value dropped first the compiler builds the square LU in place
             // (140 fewer instructions per ur5_pair tick than without); `NullLu` is factorised
@@ -399,11 +413,11 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
 
     /// Tip rotation (world ← tip).
     pub fn tip_rot(&self) -> nalgebra::Matrix3<f64> {
-        super::linalg::mat3(&self.rot)
+        super::linalg::mat3(&self.tip.rot)
     }
 
     /// Tip origin (world).
     pub fn tip_pos(&self) -> nalgebra::Vector3<f64> {
-        nalgebra::Vector3::new(self.p[0], self.p[1], self.p[2])
+        nalgebra::Vector3::from(self.tip.p)
     }
 }

@@ -1,6 +1,6 @@
 //! Branch-free input and output checks of the tick: finiteness of whole arrays and the URDF's
-//! joint and effort limits of both arms as flat constant arrays (±∞ where the URDF gives none),
-//! built at compile time from the arms' `MODEL`s. A per-entry `Option` match or a short-circuit
+//! joint and effort limits of each arm as constant arrays (±∞ where the URDF gives none), built at
+//! compile time from the arm's `MODEL`. A per-entry `Option` match or a short-circuit
 //! `all` costs a branch per joint on every tick; these are straight loops of comparisons.
 
 use crate::model::JointModel;
@@ -20,29 +20,29 @@ pub fn all_finite(slices: &[&[f64]]) -> bool {
     !bad
 }
 
-/// Position and effort limits of the joints of both arms (arm 1 then arm 2).
+/// Position and effort limits of one arm's `N` joints.
 #[derive(Clone, Copy, Debug)]
-pub struct JointBounds<const N12: usize> {
+pub struct JointBounds<const N: usize> {
     /// Lower position limits (−∞ for continuous joints).
-    pub lower: [f64; N12],
+    pub lower: [f64; N],
     /// Upper position limits (+∞ for continuous joints).
-    pub upper: [f64; N12],
+    pub upper: [f64; N],
     /// Effort limits (+∞ when the URDF gives none or a non-positive one).
-    pub effort: [f64; N12],
+    pub effort: [f64; N],
 }
 
-impl<const N12: usize> JointBounds<N12> {
-    /// From the joints of arm 1 and arm 2 (`a.len() + b.len()` must be `N12`: checked by the
-    /// closed chain's `CHECK`; extra entries stay unbounded).
-    pub const fn new(a: &[JointModel], b: &[JointModel]) -> Self {
+impl<const N: usize> JointBounds<N> {
+    /// From an arm's joints (`joints.len()` is `N`, checked where the arm enters a set; extra
+    /// entries stay unbounded).
+    pub const fn new(joints: &[JointModel]) -> Self {
         let mut out = JointBounds {
-            lower: [f64::NEG_INFINITY; N12],
-            upper: [f64::INFINITY; N12],
-            effort: [f64::INFINITY; N12],
+            lower: [f64::NEG_INFINITY; N],
+            upper: [f64::INFINITY; N],
+            effort: [f64::INFINITY; N],
         };
         let mut i = 0;
-        while i < N12 && i < a.len() + b.len() {
-            let joint = if i < a.len() { &a[i] } else { &b[i - a.len()] };
+        while i < N && i < joints.len() {
+            let joint = &joints[i];
             if let Some((lo, hi)) = joint.limits {
                 out.lower[i] = lo;
                 out.upper[i] = hi;
@@ -57,31 +57,26 @@ impl<const N12: usize> JointBounds<N12> {
         out
     }
 
-    /// Some position lies outside its limits (NaN positions compare false: they are reported as
-    /// non-finite input instead).
+    /// Some position of `q` (the arm's joints) lies outside its limits (NaN positions compare
+    /// false: they are reported as non-finite input instead).
     #[inline]
-    pub fn beyond_limits(&self, q: &[f64; N12]) -> bool {
+    pub fn beyond_limits(&self, q: &[f64]) -> bool {
         let mut out = false;
-        for i in 0..N12 {
-            out |= (q[i] < self.lower[i]) | (q[i] > self.upper[i]);
+        for ((q, lo), hi) in q.iter().zip(&self.lower).zip(&self.upper) {
+            out |= (*q < *lo) | (*q > *hi);
         }
         out
     }
 
-    /// Copy `t` to `tau`; `true` when some entry exceeds its effort limit, and then, with
-    /// `saturate`, that entry is clamped to the limit.
+    /// Copy `t` to `tau` (the arm's joints); `true` when some entry exceeds its effort limit, and
+    /// then, with `saturate`, that entry is clamped to the limit.
     #[inline]
-    pub fn apply_effort(&self, t: &[f64; N12], saturate: bool, tau: &mut [f64; N12]) -> bool {
+    pub fn apply_effort(&self, t: &[f64], saturate: bool, tau: &mut [f64]) -> bool {
         let mut over_any = false;
-        for i in 0..N12 {
-            let e = self.effort[i];
-            let over = !(t[i].abs() <= e);
+        for ((out, t), e) in tau.iter_mut().zip(t).zip(&self.effort) {
+            let over = !(t.abs() <= *e);
             over_any |= over;
-            tau[i] = if over & saturate {
-                t[i].clamp(-e, e)
-            } else {
-                t[i]
-            };
+            *out = if over & saturate { t.clamp(-e, *e) } else { *t };
         }
         over_any
     }
@@ -122,13 +117,16 @@ mod tests {
     }
 
     #[test]
-    fn limits_and_efforts_of_both_arms() {
-        let a = [joint(Some((-1.0, 1.0)), Some(10.0)), joint(None, None)];
-        let b = [joint(Some((0.0, 2.0)), Some(-5.0))];
-        const fn build(a: &[JointModel], b: &[JointModel]) -> JointBounds<3> {
-            JointBounds::new(a, b)
+    fn limits_and_efforts_of_one_arm() {
+        let a = [
+            joint(Some((-1.0, 1.0)), Some(10.0)),
+            joint(None, None),
+            joint(Some((0.0, 2.0)), Some(-5.0)),
+        ];
+        const fn build(a: &[JointModel]) -> JointBounds<3> {
+            JointBounds::new(a)
         }
-        let bounds = build(&a, &b);
+        let bounds = build(&a);
         assert_eq!(bounds.lower, [-1.0, f64::NEG_INFINITY, 0.0]);
         assert_eq!(bounds.upper, [1.0, f64::INFINITY, 2.0]);
         assert_eq!(bounds.effort, [10.0, f64::INFINITY, f64::INFINITY]);

@@ -1,172 +1,177 @@
-//! The closed-chain layer (SPEC.md §2–§4, Unseren 1997 §2–§7): load distribution, constraint and
-//! pseudovelocity matrices, the closed-chain joint-space model, forward dynamics, the decoupled
-//! control law (paper form and the cheap inverse-dynamics form used by the tick) and an
-//! object-trajectory tracking wrapper.
+//! The closed-chain layer (SPEC.md §2–§5, Unseren 1997 §2–§7) for N ≥ 2 arms holding one object:
+//! load distribution, constraint and pseudovelocity matrices, the closed-chain joint-space model,
+//! forward dynamics, the decoupled control law (paper form and the cheap inverse-dynamics form used
+//! by the tick) and an object-trajectory tracking wrapper.
 //!
-//! Written once, generically: every pair instantiates [`ClosedChain`] with its kernels and sizes,
-//! e.g. `ClosedChain<Kernels, arm1::Kernels, arm2::Kernels, 6, 6, 12, 6, 6>`. All storage is
-//! fixed-size (nalgebra `SMatrix`/`SVector` on the stack), nothing allocates, nothing panics.
+//! Written once, generically: a pair is a type implementing [`Pair`] (generated code does it),
+//! whose [`Pair::Arms`] is a tuple of [`Member`]s — the number of arms is that tuple's length, and
+//! each arm brings its own kernels and sizes. [`ClosedChain<P, M, NA>`] (task dimension `M`, `NA`
+//! arms) holds every function of the layer. All storage is fixed-size (nalgebra `SMatrix` /
+//! `SVector` on the stack), nothing allocates, nothing panics.
 //!
 //! Frames and conventions (SPEC.md §1): world frame; twists `[v; ω]` at the tip origins; `f_ci` =
 //! wrench `[f; n]` by arm i on the object about tip i's origin; `r_i` = tip i → object CM;
 //! `J_i` = task rows of the world-aligned tip Jacobian (all 6, or `[v_x, v_y, ω_z]` = 0, 1, 5 for
-//! planar pairs, `M = 3`). Pseudovelocities `ν = B q̇ = [ẋ_c; W_1 q̇_1; W_2 q̇_2]`: the object CM
-//! twist followed by the null-space coordinates of the redundant arms (see [`arm_state`]).
+//! planar pairs, `M = 3`). Stacked vectors hold the arms in pair.toml order: `q = [q_1; …; q_N]`;
+//! pseudovelocities `ν = B q̇ = [ẋ_c; W_1 q̇_1; …; W_N q̇_N]` (the object CM twist followed by the
+//! null-space coordinates of the redundant arms, see [`arm_state`]); `ε` (M(N − 1) entries) has
+//! block `k − 1` for the internal wrench between arm 1 and arm `k` ([`distribution`]).
 
 // `!(a <= b)` is deliberate (NaN counts as a violation); index loops are bounded by the const sizes.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
+pub mod arm_set;
 pub mod arm_state;
 pub mod bounds;
-#[cfg(feature = "std")]
-pub mod checks;
 mod control;
 pub mod distribution;
-#[cfg(feature = "std")]
-pub mod dynamic;
+mod dynamics;
+pub mod flat;
 pub mod linalg;
-mod model;
+pub mod matrices;
 pub mod object;
 mod state;
 pub mod status;
 pub mod tick;
 pub mod tracking;
 
-pub use arm_state::ArmState;
+pub use arm_set::{
+    ArmAt, ArmSet, ArmVisitor, ArmVisitorMut, KernelVisitor, MAX_ARMS, Member, SetArm,
+};
+pub use arm_state::{ArmState, TipState};
 pub use distribution::DistributionBlocks;
-pub use model::Matrices;
+pub use flat::Flat;
+pub use matrices::{ClosedChainMatrices, Matrices};
 pub use object::{ObjectKinematics, ObjectWrenches, TipStates};
 pub use state::{ClosureErrors, State};
 pub use status::{Config, SafeOutput, Status};
 pub use tick::TickState;
 pub use tracking::{Gains, ObjectReference, TrackingState};
 
-use crate::arm::Arm;
 use crate::model::{Distribution, PairModel};
 use core::marker::PhantomData;
 use nalgebra::SVector;
 
-/// The pair's constants; generated code implements it for its pair type.
-pub trait PairConsts {
+/// One set of `NA` arms holding one object, task dimension `M` (6, or 3 for planar pairs): the
+/// constants, the arm set and the sizes of the stacked vectors. Generated code implements it for
+/// each pair; the layer is [`ClosedChain<Self, M, NA>`].
+pub trait Pair<const M: usize, const NA: usize>: 'static {
     /// The resolved pair (arms, object, gravity, distribution).
     const MODEL: PairModel;
     /// The same, as a `'static` reference (generic code cannot promote `&P::MODEL`).
     const MODEL_REF: &'static PairModel = &Self::MODEL;
+    /// The arms, a tuple of [`Member`]s in pair.toml order.
+    type Arms: ArmSet<M, NA>;
+    /// Joint positions, velocities, torques: `[f64; Σ N_i]`.
+    type Joints: Flat;
+    /// Pseudovelocities `ν` and their commanded rates `τ_p`: `SVector<f64, Σ N_i − M(N − 1)>`.
+    type Nu: Flat;
+    /// Internal-wrench parameters `ε` and their commands `τ_f`: `SVector<f64, M(N − 1)>`.
+    type Eps: Flat;
+    /// The dense closed-chain matrices of the paper form, [`Matrices`] of the pair's sizes.
+    type Matrices: ClosedChainMatrices<
+            M,
+            NA,
+            Joints = Self::Joints,
+            Nu = Self::Nu,
+            Eps = Self::Eps,
+        >;
 
-    /// Object pose, twist and closure residuals from both tips ([`object`]); generated pairs
-    /// emit this as a straight-line kernel, the default is the generic numeric version.
-    fn object_kinematics<const M: usize>(
-        tips: &object::TipStates<'_, M>,
-    ) -> object::ObjectKinematics<M> {
-        object::generic_object_kinematics::<Self, M>(tips)
+    /// Object pose, twist and closure residuals from the tips ([`object`]); generated pairs emit
+    /// this as a straight-line kernel, the default is the generic numeric version.
+    fn object_kinematics(tips: &TipStates<'_, M, NA>) -> ObjectKinematics<M, NA> {
+        object::generic_object_kinematics::<Self, M, NA>(tips)
     }
 
     /// Per-arm task accelerations and contact wrenches for a commanded object acceleration `xdd`
-    /// and internal wrench `eps` ([`object`]); generated pairs emit this as a kernel.
-    fn object_wrenches<const M: usize>(
-        k: &object::ObjectKinematics<M>,
-        xdd: &nalgebra::SVector<f64, M>,
-        eps: &nalgebra::SVector<f64, M>,
-        jdqd: [&nalgebra::SVector<f64, M>; 2],
-    ) -> object::ObjectWrenches<M> {
-        object::generic_object_wrenches::<Self, M>(k, xdd, eps, jdqd)
+    /// and internal wrench `eps` (the `M(N − 1)` entries of `ε`) ([`object`]); generated pairs
+    /// emit this as a kernel.
+    fn object_wrenches(
+        k: &ObjectKinematics<M, NA>,
+        xdd: &SVector<f64, M>,
+        eps: &[f64],
+        jdqd: [&SVector<f64, M>; NA],
+    ) -> ObjectWrenches<M, NA> {
+        object::generic_object_wrenches::<Self, M, NA>(k, xdd, eps, jdqd)
     }
 }
 
-/// The closed-chain layer of one pair: `P` the pair constants, `A1`/`A2` the arms' kernels,
-/// `N1`, `N2` their joint counts, `N12 = N1 + N2`, `M` the task dimension (6, or 3 when
-/// `P::MODEL.planar`), `NR = N12 − M` the number of pseudovelocities. The relations are checked
-/// at compile time. All functionality is in associated functions.
-pub struct ClosedChain<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(PhantomData<(P, A1, A2)>);
+/// The closed-chain layer of pair `P` (task dimension `M`, `NA` arms). Every function is an
+/// associated function; the value is zero-sized ([`ClosedChain::INSTANCE`], for registries).
+pub struct ClosedChain<P, const M: usize, const NA: usize>(PhantomData<P>);
 
-impl<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
-> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
-where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
-    /// Compile-time checks of the const relations (evaluated when the type is used).
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
+    /// The (zero-sized) value.
+    pub const INSTANCE: Self = ClosedChain(PhantomData);
+
+    /// `Σ N_i`.
+    pub const JOINTS: usize = <P::Arms as ArmSet<M, NA>>::JOINTS;
+    /// `M(N − 1)`: entries of `ε`.
+    pub const EPS: usize = M * (NA - 1);
+    /// `Σ N_i − M(N − 1)`: entries of `ν`.
+    pub const NU: usize = Self::JOINTS - Self::EPS;
+
+    /// Compile-time checks of the pair's sizes against its arms and model (evaluated wherever
+    /// the layer is used: a pair whose sizes do not match does not build).
     pub const CHECK: () = {
-        assert!(N1 + N2 == N12, "N12 must equal N1 + N2");
+        assert!(NA >= 2, "a closed chain needs at least two arms");
         assert!(
             M == if P::MODEL.planar { 3 } else { 6 },
             "M must be 6 (3 for planar pairs)"
         );
-        assert!(NR + M == N12, "NR must equal N12 - M");
-        assert!(N1 >= M && N2 >= M, "each arm needs at least M joints");
+        assert!(P::MODEL.arms.len() == NA, "the model has a different arm count");
+        let dofs = <P::Arms as ArmSet<M, NA>>::DOFS;
+        let mut i = 0;
+        while i < NA {
+            assert!(
+                P::MODEL.arms[i].joints.len() == dofs[i],
+                "an arm of the model has a different joint count than its kernels"
+            );
+            assert!(dofs[i] >= M, "each arm needs at least M joints");
+            i += 1;
+        }
         assert!(
-            K1 + M == N1 && K2 + M == N2,
-            "K1, K2 must equal N1 - M, N2 - M"
+            <P::Joints as Flat>::LEN == Self::JOINTS,
+            "Joints must have Σ N_i entries"
         );
         assert!(
-            A1::MODEL.joints.len() == N1,
-            "arm 1 model has a different joint count"
+            <P::Eps as Flat>::LEN == Self::EPS,
+            "Eps must have M(N − 1) entries"
         );
         assert!(
-            A2::MODEL.joints.len() == N2,
-            "arm 2 model has a different joint count"
+            <P::Nu as Flat>::LEN == Self::NU,
+            "Nu must have Σ N_i − M(N − 1) entries"
         );
         assert!(
-            P::MODEL.arms[0].joints.len() == N1,
-            "pair arm 1 has a different joint count"
-        );
-        assert!(
-            P::MODEL.arms[1].joints.len() == N2,
-            "pair arm 2 has a different joint count"
+            Self::NU == M + <P::Arms as ArmSet<M, NA>>::REDUNDANT,
+            "Nu must hold the object twist and the null-space coordinates"
         );
         if let Distribution::Weighted { c } = P::MODEL.distribution {
-            let s = c[0] + c[1] - 1.0;
-            assert!(
-                s < 1e-9 && s > -1e-9,
-                "weighted distribution needs c1 + c2 = 1"
-            );
+            assert!(c.len() == NA, "weighted distribution needs one c per arm");
+            let mut s = -1.0;
+            let mut i = 0;
+            while i < c.len() {
+                s += c[i];
+                i += 1;
+            }
+            assert!(s < 1e-9 && s > -1e-9, "weighted distribution needs Σ c = 1");
         }
     };
 
-    /// Joint and effort limits of both arms, as flat arrays (built at compile time).
-    pub const BOUNDS: bounds::JointBounds<N12> =
-        bounds::JointBounds::new(A1::MODEL.joints, A2::MODEL.joints);
-
-    /// A pseudovelocity-sized vector (`ν`, `ν̇`, `τ_p`, ...) from its object part and the two
-    /// arms' null-space parts, in that order.
-    pub fn stack_nu(
-        object: &SVector<f64, M>,
-        null1: &SVector<f64, K1>,
-        null2: &SVector<f64, K2>,
-    ) -> SVector<f64, NR> {
-        SVector::from_fn(|r, _| {
+    /// A pseudovelocity-sized vector (`ν`, `ν̇`, `τ_p`, ...) from its object part and the arms'
+    /// null-space parts (`null` holds them stacked, arm by arm).
+    pub fn stack_nu(object: &SVector<f64, M>, null: &[f64]) -> P::Nu {
+        P::Nu::from_fn(|r| {
             if r < M {
                 object[r]
-            } else if r < M + K1 {
-                null1[r - M]
             } else {
-                null2[r - M - K1]
+                null.get(r - M).copied().unwrap_or(0.0)
             }
         })
     }
 
-    /// The (zero-sized) value, for `&'static dyn` registries.
-    pub const INSTANCE: Self = ClosedChain(PhantomData);
+    /// The object part (first `M` entries) of a pseudovelocity-sized vector.
+    pub fn nu_object(nu: &P::Nu) -> SVector<f64, M> {
+        flat::task_vec::<M>(nu.as_flat(), 0)
+    }
 }

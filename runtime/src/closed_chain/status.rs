@@ -4,45 +4,72 @@
 /// status ([`Status::is_fatal`]) the torque written by the tick is the configured safe value
 /// ([`SafeOutput`]), never NaN.
 ///
-/// Flags combine (bit set); `Status::OK` is the empty set.
+/// Flags combine (bit set); `Status::OK` is the empty set. The flags of the whole chain are
+/// constants; the per-arm ones are [`Status::arm_singular`] and [`Status::arm_ill_conditioned`]
+/// for arm index `i` (0-based; displayed 1-based, `arm3_singular`).
 #[must_use = "the closed-chain status reports singular Jacobians, violated closure and non-finite values"]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Status(u16);
+pub struct Status(u64);
+
+/// Bit of arm 0's `singular` flag; arm `i` uses `ARM_SINGULAR_BIT + i`.
+const ARM_SINGULAR_BIT: u32 = 16;
+/// Bit of arm 0's `ill_conditioned` flag.
+const ARM_ILL_BIT: u32 = 40;
+/// Arms with their own flags (bits 16–39 and 40–63).
+pub const MAX_FLAGGED_ARMS: usize = 24;
 
 impl Status {
     /// Nothing to report.
     pub const OK: Status = Status(0);
     /// An input (q, q̇, command, reference, gains) holds NaN or infinity.
     pub const NON_FINITE_INPUT: Status = Status(1 << 0);
-    /// Arm 1's Jacobian is singular (zero pivot / no null vector).
-    pub const ARM1_SINGULAR: Status = Status(1 << 1);
-    /// Arm 2's Jacobian is singular.
-    pub const ARM2_SINGULAR: Status = Status(1 << 2);
-    /// Arm 1's Jacobian pivot ratio is below [`Config::cond_threshold`].
-    pub const ARM1_ILL_CONDITIONED: Status = Status(1 << 3);
-    /// Arm 2's Jacobian pivot ratio is below [`Config::cond_threshold`].
-    pub const ARM2_ILL_CONDITIONED: Status = Status(1 << 4);
     /// A damped-least-squares inverse replaced an ill-conditioned or singular Jacobian inverse
     /// (only when [`Config::damping`] > 0); the decoupling is then approximate and the null-space
     /// commands of that arm are ignored.
-    pub const DAMPED: Status = Status(1 << 5);
-    /// The object CM poses predicted by the two arms differ by more than the tolerances.
-    pub const CLOSURE_POSITION: Status = Status(1 << 6);
+    pub const DAMPED: Status = Status(1 << 1);
+    /// The object CM poses predicted by the arms differ by more than the tolerances.
+    pub const CLOSURE_POSITION: Status = Status(1 << 2);
     /// `|A q̇|∞` exceeds [`Config::closure_vel_tol`].
-    pub const CLOSURE_VELOCITY: Status = Status(1 << 7);
+    pub const CLOSURE_VELOCITY: Status = Status(1 << 3);
     /// The closed-chain inertia `D` or `A D⁻¹ Aᵀ` could not be factorised.
-    pub const MODEL_SINGULAR: Status = Status(1 << 8);
+    pub const MODEL_SINGULAR: Status = Status(1 << 4);
     /// A computed output was not finite.
-    pub const NON_FINITE_OUTPUT: Status = Status(1 << 9);
+    pub const NON_FINITE_OUTPUT: Status = Status(1 << 5);
     /// The result was not usable and the output holds the safe value.
-    pub const FATAL: Status = Status(1 << 10);
+    pub const FATAL: Status = Status(1 << 6);
     /// A joint position lies outside its URDF `<limit lower upper>` (continuous joints have
     /// none). Informational: the tick still computes the torque.
-    pub const JOINT_LIMIT: Status = Status(1 << 11);
+    pub const JOINT_LIMIT: Status = Status(1 << 7);
     /// A commanded joint torque exceeds its URDF `<limit effort>` (absent or non-positive
     /// efforts count as unlimited). With [`Config::saturate_effort`] the torque written is clamped
     /// to `±effort`; without it the unclamped torque is written.
-    pub const EFFORT_LIMIT: Status = Status(1 << 12);
+    pub const EFFORT_LIMIT: Status = Status(1 << 8);
+
+    /// Arm `i`'s (0-based) Jacobian is singular (zero pivot / no null vector). Arms beyond
+    /// [`MAX_FLAGGED_ARMS`] share the last arm's flag.
+    pub const fn arm_singular(i: usize) -> Status {
+        Status(1 << (ARM_SINGULAR_BIT + Self::flag_index(i)))
+    }
+    /// Arm `i`'s Jacobian pivot ratio is below [`Config::cond_threshold`] (also set when
+    /// singular).
+    pub const fn arm_ill_conditioned(i: usize) -> Status {
+        Status(1 << (ARM_ILL_BIT + Self::flag_index(i)))
+    }
+    const fn flag_index(i: usize) -> u32 {
+        if i < MAX_FLAGGED_ARMS {
+            i as u32
+        } else {
+            MAX_FLAGGED_ARMS as u32 - 1
+        }
+    }
+    /// Some arm's Jacobian is singular.
+    pub const fn any_arm_singular(self) -> bool {
+        self.0 & (0xff_ffff << ARM_SINGULAR_BIT) != 0
+    }
+    /// Some arm's Jacobian is ill-conditioned.
+    pub const fn any_arm_ill_conditioned(self) -> bool {
+        self.0 & (0xff_ffff << ARM_ILL_BIT) != 0
+    }
 
     /// No flag set.
     pub const fn is_ok(self) -> bool {
@@ -64,34 +91,52 @@ impl Status {
     pub const fn union(self, other: Status) -> Status {
         Status(self.0 | other.0)
     }
-    /// Raw bits (stable: the constants above).
-    pub const fn bits(self) -> u16 {
+    /// Raw bits: the chain's flags in bits 0–8 (the constants above), arm `i`'s `singular` in bit
+    /// 16 + i and `ill_conditioned` in bit 40 + i.
+    pub const fn bits(self) -> u64 {
         self.0
     }
-    /// Names of the set flags, for logs.
+    /// Names of the set flags, for logs: `non_finite_input`, then every arm's `armK_singular`,
+    /// every arm's `armK_ill_conditioned` (K 1-based), then the other chain flags.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        const NAMES: [&str; 13] = [
-            "non_finite_input",
-            "arm1_singular",
-            "arm2_singular",
-            "arm1_ill_conditioned",
-            "arm2_ill_conditioned",
-            "damped",
-            "closure_position",
-            "closure_velocity",
-            "model_singular",
-            "non_finite_output",
-            "fatal",
-            "joint_limit",
-            "effort_limit",
+        const CHAIN: [(u32, &str); 8] = [
+            (1, "damped"),
+            (2, "closure_position"),
+            (3, "closure_velocity"),
+            (4, "model_singular"),
+            (5, "non_finite_output"),
+            (6, "fatal"),
+            (7, "joint_limit"),
+            (8, "effort_limit"),
         ];
-        NAMES
-            .into_iter()
+        let first = core::iter::once((0, "non_finite_input"));
+        let singular = SINGULAR_NAMES
+            .iter()
             .enumerate()
-            .filter(move |(i, _)| self.0 & (1 << i) != 0)
+            .map(|(i, n)| (ARM_SINGULAR_BIT + i as u32, *n));
+        let ill = ILL_NAMES
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (ARM_ILL_BIT + i as u32, *n));
+        first
+            .chain(singular)
+            .chain(ill)
+            .chain(CHAIN)
+            .filter(move |(bit, _)| self.0 & (1 << bit) != 0)
             .map(|(_, n)| n)
     }
 }
+
+macro_rules! arm_flag_names {
+    ($suffix:literal: $($k:literal)+) => {
+        [$(concat!("arm", $k, "_", $suffix)),+]
+    };
+}
+
+const SINGULAR_NAMES: [&str; MAX_FLAGGED_ARMS] = arm_flag_names!("singular":
+    1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24);
+const ILL_NAMES: [&str; MAX_FLAGGED_ARMS] = arm_flag_names!("ill_conditioned":
+    1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24);
 
 impl core::ops::BitOr for Status {
     type Output = Status;
@@ -139,7 +184,8 @@ pub struct Config {
     /// Damped-least-squares factor λ (`J⁺ ≈ Jᵀ(JJᵀ + λ²I)⁻¹`) used instead of failing when the
     /// Jacobian is ill-conditioned or singular; 0 disables the fallback (default 0).
     pub damping: f64,
-    /// Object CM position closure tolerance (m, default 1e-3).
+    /// Object CM position closure tolerance (m, default 1e-3): every arm's prediction of the
+    /// object CM against arm 1's.
     pub closure_pos_tol: f64,
     /// Object orientation closure tolerance (rad, default 1e-2).
     pub closure_rot_tol: f64,

@@ -1,43 +1,58 @@
 //! The tick's own, lean state and control law: only what the inverse-dynamics form of SPEC.md §3
-//! needs (both arms' tip kinematics and Jacobian factors, the object's pose and twist from
-//! [`PairConsts::object_kinematics`], the closure residuals), none of the closed-chain matrices or
+//! needs (every arm's tip kinematics and Jacobian factors, the object's pose and twist from
+//! [`Pair::object_kinematics`], the closure residuals), none of the closed-chain matrices or
 //! dense distribution blocks of [`State`](super::State). Generated pairs supply the object side
 //! as straight-line kernels; `tick` and `track_tick` run on this path, and agree with
 //! `tick_with_state` / `control_id` on the full state to rounding (tested).
 
+use super::arm_set::{ArmAt, ArmSet, ArmVisitorMut};
 use super::arm_state::ArmState;
 use super::bounds::all_finite;
-use super::object::{ObjectKinematics, TipStates};
+use super::control::joint_torques;
+use super::flat::{Flat, segment};
+use super::object::ObjectKinematics;
 use super::state::{ClosureErrors, assess};
 use super::status::{Config, Status};
 use super::tracking::{Gains, ObjectAt, ObjectReference, TrackingState, inputs_finite};
-use super::{ClosedChain, PairConsts};
+use super::{ClosedChain, Pair};
 use crate::arm::Arm;
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// What one tick computes from `(q, q̇)`.
-#[derive(Clone, Copy, Debug)]
-pub struct TickState<
-    const N1: usize,
-    const N2: usize,
-    const M: usize,
-    const K1: usize,
-    const K2: usize,
-> {
-    pub arm1: ArmState<N1, M, K1>,
-    pub arm2: ArmState<N2, M, K2>,
-    pub object: ObjectKinematics<M>,
+pub struct TickState<P: Pair<M, NA>, const M: usize, const NA: usize> {
+    /// Every arm's state (a tuple, pair.toml order).
+    pub arms: <P::Arms as ArmSet<M, NA>>::States,
+    /// The object's pose and twist, the closure residuals.
+    pub object: ObjectKinematics<M, NA>,
+    /// How far the state is from closing the chain.
     pub closure: ClosureErrors,
+    /// Flags raised while computing the state.
     pub status: Status,
 }
 
-impl<const N1: usize, const N2: usize, const M: usize, const K1: usize, const K2: usize>
-    TickState<N1, N2, M, K1, K2>
-{
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> Clone for TickState<P, M, NA> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> Copy for TickState<P, M, NA> {}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> core::fmt::Debug for TickState<P, M, NA> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("TickState")
+            .field("arms", &self.arms)
+            .field("object", &self.object)
+            .field("closure", &self.closure)
+            .field("status", &self.status)
+            .finish()
+    }
+}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> TickState<P, M, NA> {
     /// Nothing computed yet (filled by `ClosedChain::tick_state_in`).
     pub const EMPTY: Self = TickState {
-        arm1: ArmState::EMPTY,
-        arm2: ArmState::EMPTY,
+        arms: <P::Arms as ArmSet<M, NA>>::EMPTY,
         object: ObjectKinematics::ZERO,
         closure: ClosureErrors {
             position: 0.0,
@@ -48,31 +63,45 @@ impl<const N1: usize, const N2: usize, const M: usize, const K1: usize, const K2
     };
 }
 
-impl<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
-> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
-where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
-    /// The tick's state at `(q, q̇)` (arm 1 then arm 2), with the same status rules as
-    /// [`Self::state`].
+/// Every arm's tip kinematics and factorisation ([`ArmState::update_factors`]).
+struct UpdateFactors<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    cfg: &'a Config,
+}
+
+impl<const M: usize> ArmVisitorMut<M> for UpdateFactors<'_> {
     #[inline(always)]
-    pub fn tick_state(
-        q: &[f64; N12],
-        qd: &[f64; N12],
-        cfg: &Config,
-    ) -> TickState<N1, N2, M, K1, K2> {
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        state: &mut ArmState<N, M, K>,
+    ) {
+        let q = segment::<N>(self.q, at.joints);
+        let qd = segment::<N>(self.qd, at.joints);
+        state.update_factors::<A>(&q, &qd, self.cfg);
+    }
+}
+
+/// Every arm's null-space rate ([`ArmState::update_null_rate`]).
+struct UpdateNullRate;
+
+impl<const M: usize> ArmVisitorMut<M> for UpdateNullRate {
+    #[inline(always)]
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        _at: ArmAt,
+        state: &mut ArmState<N, M, K>,
+    ) {
+        state.update_null_rate();
+    }
+}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
+    /// The tick's state at `(q, q̇)` (the arms' joints stacked in pair.toml order), with the same
+    /// status rules as [`Self::state`].
+    #[inline(always)]
+    pub fn tick_state(q: &P::Joints, qd: &P::Joints, cfg: &Config) -> TickState<P, M, NA> {
         let mut ts = TickState::EMPTY;
         Self::tick_state_in(q, qd, cfg, &mut ts);
         ts
@@ -81,48 +110,26 @@ where
     /// [`Self::tick_state`] into `ts` (every field overwritten; no kilobyte-sized moves).
     #[inline(always)]
     pub fn tick_state_in(
-        q: &[f64; N12],
-        qd: &[f64; N12],
+        q: &P::Joints,
+        qd: &P::Joints,
         cfg: &Config,
-        ts: &mut TickState<N1, N2, M, K1, K2>,
+        ts: &mut TickState<P, M, NA>,
     ) {
         let () = Self::CHECK;
+        let (q, qd) = (q.as_flat(), qd.as_flat());
         let mut status = Status::OK;
         if !all_finite(&[q, qd]) {
             status |= Status::NON_FINITE_INPUT;
         }
-        let (q1, q2) = Self::split(q);
-        let (qd1, qd2) = Self::split(qd);
-        if Self::BOUNDS.beyond_limits(q) {
+        if <P::Arms as ArmSet<M, NA>>::beyond_limits(q) {
             status |= Status::JOINT_LIMIT;
         }
         // The null-space rates last (see `ArmState::update_factors`).
-        ts.arm1.update_factors::<A1>(&q1, &qd1, cfg);
-        ts.arm2.update_factors::<A2>(&q2, &qd2, cfg);
-        let (arm1, arm2) = (&ts.arm1, &ts.arm2);
-        let object = P::object_kinematics(&TipStates {
-            p: [&arm1.p, &arm2.p],
-            rot: [&arm1.rot, &arm2.rot],
-            twist: [&arm1.twist, &arm2.twist],
-        });
-        let (dp, dr) = (object.closure_dp, object.closure_rot);
-        let sin_angle = |v: f64| libm::asin(v.min(1.0));
-        let closure = if P::MODEL.planar {
-            ClosureErrors {
-                position: libm::hypot(dp[0], dp[1]),
-                rotation: sin_angle(dr[2].abs()),
-                velocity: object.a_qd.amax(),
-            }
-        } else {
-            ClosureErrors {
-                position: libm::sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]),
-                rotation: sin_angle(libm::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2])),
-                velocity: object.a_qd.amax(),
-            }
-        };
-        ts.status = assess(status, arm1, arm2, &closure, cfg);
-        ts.arm1.update_null_rate();
-        ts.arm2.update_null_rate();
+        <P::Arms as ArmSet<M, NA>>::for_each_mut(&mut ts.arms, &mut UpdateFactors { q, qd, cfg });
+        let object = P::object_kinematics(&<P::Arms as ArmSet<M, NA>>::tips(&ts.arms));
+        let closure = ClosureErrors::of::<M, NA>(&object, P::MODEL.planar);
+        ts.status = assess::<P, M, NA>(status, &ts.arms, &closure, cfg);
+        <P::Arms as ArmSet<M, NA>>::for_each_mut(&mut ts.arms, &mut UpdateNullRate);
         ts.object = object;
         ts.closure = closure;
     }
@@ -130,66 +137,25 @@ where
     /// The inverse-dynamics control law on the tick's state (as [`Self::control_id`]):
     /// `J_i q̈_i = acc_i` solved with the arm's LU factors (plus `Z_i(τ_p,null − Ẇ_i q̇_i)` for
     /// redundant arms), `τ_i = ID_i(q_i, q̇_i, q̈_i) + J_iᵀ f_ci`, with `acc_i`, `f_ci` from
-    /// [`PairConsts::object_wrenches`].
-    pub fn control_tick(
-        ts: &TickState<N1, N2, M, K1, K2>,
-        tau_p: &SVector<f64, NR>,
-        tau_f: &SVector<f64, M>,
-    ) -> SVector<f64, N12> {
-        let xdd = SVector::<f64, M>::from_fn(|i, _| tau_p[i]);
-        let w = P::object_wrenches(&ts.object, &xdd, tau_f, [&ts.arm1.jdqd, &ts.arm2.jdqd]);
-        Self::joint_torques(&ts.arm1, &ts.arm2, &w.acc, &w.f, tau_p)
-    }
-
-    /// The joint side of the inverse-dynamics form, shared by [`Self::control_tick`] and
-    /// [`Self::control_id`]: `J_i q̈_i = acc_i` (+ `Z_i(τ_p,null,i − Ẇ_i q̇_i)` for redundant arms),
-    /// `τ_i = ID_i(q_i, q̇_i, q̈_i) + J_iᵀ f_ci`.
-    pub(crate) fn joint_torques(
-        arm1: &ArmState<N1, M, K1>,
-        arm2: &ArmState<N2, M, K2>,
-        acc: &[SVector<f64, M>; 2],
-        f: &[SVector<f64, M>; 2],
-        tau_p: &SVector<f64, NR>,
-    ) -> SVector<f64, N12> {
-        // Null-space motion Z_i ξ_i, ξ_i = τ_p,null,i − Ẇ_i q̇_i (nothing for K_i = 0).
-        let xi1 = SVector::<f64, K1>::from_fn(|i, _| tau_p[M + i] - arm1.wdot_qd[i]);
-        let xi2 = SVector::<f64, K2>::from_fn(|i, _| tau_p[M + K1 + i] - arm2.wdot_qd[i]);
-        let qdd1 = arm1.task_and_null_accel(&acc[0], &xi1);
-        let qdd2 = arm2.task_and_null_accel(&acc[1], &xi2);
-        let id1 = A1::inverse_dynamics_trig(
-            &arm1.q,
-            &arm1.trig,
-            &arm1.qd,
-            &core::array::from_fn(|i| qdd1[i]),
-        );
-        let id2 = A2::inverse_dynamics_trig(
-            &arm2.q,
-            &arm2.trig,
-            &arm2.qd,
-            &core::array::from_fn(|i| qdd2[i]),
-        );
-        let t1 = arm1.j.transpose() * f[0];
-        let t2 = arm2.j.transpose() * f[1];
-        SVector::from_fn(|r, _| {
-            if r < N1 {
-                id1[r] + t1[r]
-            } else {
-                id2[r - N1] + t2[r - N1]
-            }
-        })
+    /// [`Pair::object_wrenches`].
+    pub fn control_tick(ts: &TickState<P, M, NA>, tau_p: &P::Nu, tau_f: &P::Eps) -> P::Joints {
+        let xdd = Self::nu_object(tau_p);
+        let tips = <P::Arms as ArmSet<M, NA>>::tips(&ts.arms);
+        let w = P::object_wrenches(&ts.object, &xdd, tau_f.as_flat(), tips.map(|t| &t.jdqd));
+        joint_torques::<P, M, NA>(&ts.arms, &w.acc, &w.f, tau_p)
     }
 
     /// THE tick: [`Self::tick_state`] then [`Self::control_tick`]. Writes the torque into `tau`
-    /// (arm 1 then arm 2) and returns the status. On a fatal status (non-finite input, singular
-    /// or ill-conditioned Jacobian without the damped fallback, closure violated when
+    /// (arms in pair.toml order) and returns the status. On a fatal status (non-finite input,
+    /// singular or ill-conditioned Jacobian without the damped fallback, closure violated when
     /// `cfg.closure_fatal`, non-finite output) `tau` holds the safe value of `cfg.safe_output`.
     pub fn tick(
-        q: &[f64; N12],
-        qd: &[f64; N12],
-        tau_p: &SVector<f64, NR>,
-        tau_f: &SVector<f64, M>,
+        q: &P::Joints,
+        qd: &P::Joints,
+        tau_p: &P::Nu,
+        tau_f: &P::Eps,
         cfg: &Config,
-        tau: &mut [f64; N12],
+        tau: &mut P::Joints,
     ) -> Status {
         let mut ts = TickState::EMPTY;
         Self::tick_state_in(q, qd, cfg, &mut ts);
@@ -202,16 +168,16 @@ where
     /// on a fatal status).
     #[allow(clippy::too_many_arguments)]
     pub fn track_tick(
-        q: &[f64; N12],
-        qd: &[f64; N12],
+        q: &P::Joints,
+        qd: &P::Joints,
         reference: &ObjectReference<M>,
-        eps_desired: &SVector<f64, M>,
-        eps_measured: Option<&SVector<f64, M>>,
+        eps_desired: &P::Eps,
+        eps_measured: Option<&P::Eps>,
         gains: &Gains<M>,
         dt: f64,
-        tracking: &mut TrackingState<M>,
+        tracking: &mut TrackingState<P::Eps>,
         cfg: &Config,
-        tau: &mut [f64; N12],
+        tau: &mut P::Joints,
     ) -> Status {
         let mut ts = TickState::EMPTY;
         Self::tick_state_in(q, qd, cfg, &mut ts);
@@ -233,8 +199,7 @@ where
         };
         let (tau_p, tau_f, st) = Self::tracking_core(
             &object,
-            &ts.arm1,
-            &ts.arm2,
+            &ts.arms,
             reference,
             eps_desired,
             eps_measured,
@@ -246,4 +211,59 @@ where
             Self::control_tick(&ts, &tau_p, &tau_f)
         })
     }
+}
+
+impl ClosureErrors {
+    /// The closure errors of every arm against arm 1, the worst of each kind.
+    #[inline(always)]
+    pub fn of<const M: usize, const NA: usize>(
+        object: &ObjectKinematics<M, NA>,
+        planar: bool,
+    ) -> ClosureErrors {
+        let sin_angle = |v: f64| libm::asin(v.min(1.0));
+        let mut out = ClosureErrors::default();
+        for k in 1..NA {
+            let (dp, dr) = (object.closure_dp[k], object.closure_rot[k]);
+            let (position, rotation) = if planar {
+                (libm::hypot(dp[0], dp[1]), sin_angle(dr[2].abs()))
+            } else {
+                (
+                    libm::sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]),
+                    sin_angle(libm::sqrt(dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2])),
+                )
+            };
+            // NaN propagates: `max` would drop it.
+            out.position = if position > out.position || position.is_nan() {
+                position
+            } else {
+                out.position
+            };
+            out.rotation = if rotation > out.rotation || rotation.is_nan() {
+                rotation
+            } else {
+                out.rotation
+            };
+            let v = object.a_qd[k].amax();
+            out.velocity = if v > out.velocity || v.is_nan() {
+                v
+            } else {
+                out.velocity
+            };
+        }
+        out
+    }
+}
+
+/// The object's closure velocity as one `M(N − 1)` vector (block `k − 1` = arm `k` against arm 1).
+pub fn stacked_a_qd<E: Flat, const M: usize, const NA: usize>(
+    object: &ObjectKinematics<M, NA>,
+) -> E {
+    E::from_fn(|r| {
+        object
+            .a_qd
+            .get(1 + r / M)
+            .and_then(|b| b.get(r % M))
+            .copied()
+            .unwrap_or(0.0)
+    })
 }

@@ -4,12 +4,14 @@
 //! the null-space velocity), and `τ_f` from a desired `ε` with optional integral action on a
 //! measured one. The integrator lives in the caller-owned [`TrackingState`].
 
+use super::arm_set::{ArmAt, ArmSet, ArmVisitor};
 use super::arm_state::ArmState;
 use super::bounds::all_finite;
+use super::flat::{Flat, sub_mut};
 use super::linalg::{log_so3, mat3, restrict_vec};
 use super::state::State;
 use super::status::Status;
-use super::{ClosedChain, PairConsts};
+use super::{ClosedChain, Pair};
 use crate::arm::Arm;
 use nalgebra::{SVector, Vector3, Vector6};
 
@@ -35,23 +37,45 @@ pub struct Gains<const M: usize> {
     pub kd: SVector<f64, M>,
     /// Damping of the null-space velocity: `τ_p,null = −k_null · (W q̇)`.
     pub k_null: f64,
-    /// Integral gains on `ε_d − ε_measured` per entry (0 disables).
+    /// Integral gains on `ε_d − ε_measured` per task axis, the same for every block of `ε` (one
+    /// block per arm after the first; 0 disables).
     pub ki_eps: SVector<f64, M>,
     /// Anti-windup: each integrator entry is clamped to `±eps_integral_limit`.
     pub eps_integral_limit: f64,
 }
 
-/// Caller-owned tracking state (integrator of the internal-wrench error).
+/// Caller-owned tracking state (integrator of the internal-wrench error; `E` is the pair's
+/// [`Pair::Eps`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrackingState<const M: usize> {
+pub struct TrackingState<E> {
     /// `∫ (ε_d − ε_measured) dt`, clamped.
-    pub eps_integral: SVector<f64, M>,
+    pub eps_integral: E,
 }
 
-impl<const M: usize> Default for TrackingState<M> {
+impl<E: Flat> Default for TrackingState<E> {
     fn default() -> Self {
         TrackingState {
-            eps_integral: SVector::zeros(),
+            eps_integral: E::ZERO,
+        }
+    }
+}
+
+/// `τ_p`'s null-space entries: `−k_null W_i q̇_i` for every redundant arm.
+struct NullDamping<'a> {
+    k_null: f64,
+    out: &'a mut [f64],
+}
+
+impl<const M: usize> ArmVisitor<M> for NullDamping<'_> {
+    #[inline(always)]
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        s: &ArmState<N, M, K>,
+    ) {
+        let wq = s.w * s.qd_vec();
+        for (i, out) in sub_mut(self.out, at.null, K).iter_mut().enumerate() {
+            *out = wq[i] * -self.k_null;
         }
     }
 }
@@ -76,28 +100,9 @@ fn pose_error_at<const M: usize>(
     restrict_vec::<M>(&Vector6::new(ep[0], ep[1], ep[2], er[0], er[1], er[2]))
 }
 
-impl<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
-> ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
-where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
     /// Object pose error `[p_d − p; log(R_d R_oᵀ)]` (world, task coordinates).
-    pub fn pose_error(
-        s: &State<N1, N2, N12, M, NR, K1, K2>,
-        reference: &ObjectReference<M>,
-    ) -> SVector<f64, M> {
+    pub fn pose_error(s: &State<P, M, NA>, reference: &ObjectReference<M>) -> SVector<f64, M> {
         pose_error_at::<M>(&s.p_o, &s.rot_o, reference)
     }
 
@@ -107,14 +112,14 @@ where
     /// integrator is left unchanged).
     #[allow(clippy::too_many_arguments)]
     pub fn tracking_command(
-        s: &State<N1, N2, N12, M, NR, K1, K2>,
+        s: &State<P, M, NA>,
         reference: &ObjectReference<M>,
-        eps_desired: &SVector<f64, M>,
-        eps_measured: Option<&SVector<f64, M>>,
+        eps_desired: &P::Eps,
+        eps_measured: Option<&P::Eps>,
         gains: &Gains<M>,
         dt: f64,
-        ts: &mut TrackingState<M>,
-    ) -> (SVector<f64, NR>, SVector<f64, M>, Status) {
+        ts: &mut TrackingState<P::Eps>,
+    ) -> (P::Nu, P::Eps, Status) {
         let object = ObjectAt {
             p_o: &s.p_o,
             rot_o: &s.rot_o,
@@ -122,8 +127,7 @@ where
         };
         Self::tracking_core(
             &object,
-            &s.arm1,
-            &s.arm2,
+            &s.tick.arms,
             reference,
             eps_desired,
             eps_measured,
@@ -137,21 +141,20 @@ where
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn tracking_core(
         object: &ObjectAt<'_, M>,
-        arm1: &ArmState<N1, M, K1>,
-        arm2: &ArmState<N2, M, K2>,
+        arms: &<P::Arms as ArmSet<M, NA>>::States,
         reference: &ObjectReference<M>,
-        eps_desired: &SVector<f64, M>,
-        eps_measured: Option<&SVector<f64, M>>,
+        eps_desired: &P::Eps,
+        eps_measured: Option<&P::Eps>,
         gains: &Gains<M>,
         dt: f64,
-        ts: &mut TrackingState<M>,
-    ) -> (SVector<f64, NR>, SVector<f64, M>, Status) {
+        ts: &mut TrackingState<P::Eps>,
+    ) -> (P::Nu, P::Eps, Status) {
         let () = Self::CHECK;
         let finite = inputs_finite(reference, eps_desired, eps_measured, gains, dt);
         if !finite {
             return (
-                SVector::zeros(),
-                SVector::zeros(),
+                P::Nu::ZERO,
+                P::Eps::ZERO,
                 Status::NON_FINITE_INPUT | Status::FATAL,
             );
         }
@@ -159,29 +162,44 @@ where
         let xdd = reference.accel
             + gains.kd.component_mul(&(reference.twist - object.nu_obj))
             + gains.kp.component_mul(&e);
-        let wq1 = arm1.w * arm1.qd_vec();
-        let wq2 = arm2.w * arm2.qd_vec();
-        let tau_p = Self::stack_nu(&xdd, &(wq1 * -gains.k_null), &(wq2 * -gains.k_null));
+        let mut tau_p = Self::stack_nu(&xdd, &[]);
+        let null = tau_p.as_flat_mut().get_mut(M..).unwrap_or(&mut []);
+        <P::Arms as ArmSet<M, NA>>::for_each(
+            arms,
+            &mut NullDamping {
+                k_null: gains.k_null,
+                out: null,
+            },
+        );
         if let Some(em) = eps_measured {
             let lim = gains.eps_integral_limit.abs();
-            ts.eps_integral =
-                (ts.eps_integral + (eps_desired - em) * dt).map(|x| x.clamp(-lim, lim));
+            let integral = ts.eps_integral.as_flat_mut();
+            for ((x, d), m) in integral
+                .iter_mut()
+                .zip(eps_desired.as_flat())
+                .zip(em.as_flat())
+            {
+                *x = (*x + (d - m) * dt).clamp(-lim, lim);
+            }
         }
-        let tau_f = eps_desired + gains.ki_eps.component_mul(&ts.eps_integral);
+        let integral = ts.eps_integral.as_flat();
+        let tau_f = P::Eps::from_fn(|r| {
+            eps_desired.at(r) + gains.ki_eps[r % M] * integral.get(r).copied().unwrap_or(0.0)
+        });
         (tau_p, tau_f, Status::OK)
     }
 }
 
 /// All tracking inputs (reference, desired and measured `ε`, gains, `dt`) are finite.
-pub(crate) fn inputs_finite<const M: usize>(
+pub(crate) fn inputs_finite<E: Flat, const M: usize>(
     reference: &ObjectReference<M>,
-    eps_desired: &SVector<f64, M>,
-    eps_measured: Option<&SVector<f64, M>>,
+    eps_desired: &E,
+    eps_measured: Option<&E>,
     gains: &Gains<M>,
     dt: f64,
 ) -> bool {
     let [r0, r1, r2] = &reference.rot;
-    let measured = eps_measured.map_or(&[][..], |e| e.as_slice());
+    let measured = eps_measured.map_or(&[][..], |e| e.as_flat());
     all_finite(&[
         &reference.p,
         r0,
@@ -189,7 +207,7 @@ pub(crate) fn inputs_finite<const M: usize>(
         r2,
         reference.twist.as_slice(),
         reference.accel.as_slice(),
-        eps_desired.as_slice(),
+        eps_desired.as_flat(),
         measured,
         gains.kp.as_slice(),
         gains.kd.as_slice(),

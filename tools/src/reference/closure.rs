@@ -7,7 +7,7 @@ use super::jacobian::task_jacobian;
 use super::kinematics::{object_pose, tip_pose};
 use super::util::{PLANAR_ROWS, log_so3, pinv, pose_rot, pose_xyz};
 use super::{ReferenceError, check_vec};
-use crate::model::PairModel;
+use coopdyn_runtime::model::PairModel;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::vec::Vec;
 

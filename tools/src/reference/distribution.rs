@@ -10,7 +10,7 @@
 use super::kinematics::tip_pose;
 use super::util::{PLANAR_ROWS, pose_xyz, skew};
 use super::{ReferenceError, check_vec};
-use crate::model::{Distribution, PairModel};
+use coopdyn_runtime::model::{Distribution, PairModel};
 use nalgebra::{DMatrix, Vector3};
 
 /// Grasp vectors `r_i = R_tip,i · grasp_i.xyz` (tip i → object CM, world frame) at `q`

@@ -3,7 +3,7 @@
 
 use super::util::{axis_angle, pose_rot, pose_xyz};
 use super::{ReferenceError, check_vec};
-use crate::model::{ArmModel, JointKind, JointModel};
+use coopdyn_runtime::model::{ArmModel, JointKind, JointModel};
 use nalgebra::{Matrix3, Vector3};
 use std::vec::Vec;
 

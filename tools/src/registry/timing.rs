@@ -6,17 +6,16 @@
 //! Inputs are varied: every call of a run takes the next entry of the ring, and every argument
 //! and result passes through [`black_box`], so nothing is hoisted or folded.
 
-use super::super::arm_state::ArmState;
-use super::super::{PairConsts, TrackingState};
-use crate::arm::Arm;
+use coopdyn_runtime::arm::Arm;
+use coopdyn_runtime::closed_chain::flat::segment;
+use coopdyn_runtime::closed_chain::{
+    ArmAt, ArmSet, ArmState, ClosedChain as Cc, Flat, KernelVisitor, Pair, TrackingState,
+};
 use std::hint::black_box;
 
 mod inputs;
-use inputs::Cc;
 pub use inputs::{BENCH_CONFIG, BENCH_DT, TickInputs, bench_gains, closed_state_ring, tick_inputs};
-use std::string::String;
 use std::time::{Duration, Instant};
-use std::vec::Vec;
 
 /// A per-arm kernel (names as in the generator's operation counts), plus the per-arm part of
 /// the tick's state ([`ArmState::new`]: tip kinematics, LU inverse, null-space basis and rates).
@@ -80,9 +79,9 @@ impl ArmKernel {
 /// can time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TimedPart {
-    /// One kernel of arm `arm` (0 or 1).
+    /// One kernel of arm `arm` (0-based).
     Arm {
-        /// 0 or 1.
+        /// 0-based arm index.
         arm: usize,
         /// Which kernel.
         kernel: ArmKernel,
@@ -121,7 +120,7 @@ impl TimedPart {
     /// A short name (`arm1.mass_matrix`, `state`, `track_tick`, ...).
     pub fn name(self) -> String {
         match self {
-            TimedPart::Arm { arm, kernel } => std::format!("arm{}.{}", arm + 1, kernel.name()),
+            TimedPart::Arm { arm, kernel } => format!("arm{}.{}", arm + 1, kernel.name()),
             TimedPart::State => "state".into(),
             TimedPart::TrackingCommand => "tracking_command".into(),
             TimedPart::ControlId => "control_id".into(),
@@ -146,97 +145,96 @@ fn run<S, T>(ring: &[S], iterations: u64, mut f: impl FnMut(&S) -> T) -> Duratio
     start.elapsed()
 }
 
-/// Times one kernel of arm `A` on `(q, q̇, q̈)` picked from each ring entry by `get`.
-fn time_arm<A: Arm<N>, const N: usize, const M: usize, const K: usize, S>(
+/// Times one kernel of arm `A` on `(q, q̇, q̈)` of each ring entry.
+fn time_arm<A: Arm<N>, const N: usize, const M: usize, const K: usize>(
     kernel: ArmKernel,
-    ring: &[S],
+    ring: &[([f64; N], [f64; N], [f64; N])],
     iterations: u64,
-    get: impl Fn(&S) -> (&[f64; N], &[f64; N], &[f64; N]),
 ) -> Duration {
     match kernel {
-        ArmKernel::Trig => run(ring, iterations, |s| A::trig(get(s).0)),
-        ArmKernel::TipPose => run(ring, iterations, |s| A::tip_pose(get(s).0)),
-        ArmKernel::Jacobian => run(ring, iterations, |s| A::jacobian(get(s).0)),
-        ArmKernel::JacobianDot => run(ring, iterations, |s| {
-            let (q, qd, _) = get(s);
-            A::jacobian_dot(q, qd)
-        }),
-        ArmKernel::JacobianDotQd => run(ring, iterations, |s| {
-            let (q, qd, _) = get(s);
-            A::jacobian_dot_qd(q, qd)
-        }),
-        ArmKernel::TipKinematics => run(ring, iterations, |s| {
-            let (q, qd, _) = get(s);
-            A::tip_kinematics(q, qd)
-        }),
-        ArmKernel::MassMatrix => run(ring, iterations, |s| A::mass_matrix(get(s).0)),
-        ArmKernel::Bias => run(ring, iterations, |s| {
-            let (q, qd, _) = get(s);
-            A::bias(q, qd)
-        }),
-        ArmKernel::InverseDynamics => run(ring, iterations, |s| {
-            let (q, qd, qdd) = get(s);
+        ArmKernel::Trig => run(ring, iterations, |(q, _, _)| A::trig(q)),
+        ArmKernel::TipPose => run(ring, iterations, |(q, _, _)| A::tip_pose(q)),
+        ArmKernel::Jacobian => run(ring, iterations, |(q, _, _)| A::jacobian(q)),
+        ArmKernel::JacobianDot => run(ring, iterations, |(q, qd, _)| A::jacobian_dot(q, qd)),
+        ArmKernel::JacobianDotQd => run(ring, iterations, |(q, qd, _)| A::jacobian_dot_qd(q, qd)),
+        ArmKernel::TipKinematics => run(ring, iterations, |(q, qd, _)| A::tip_kinematics(q, qd)),
+        ArmKernel::MassMatrix => run(ring, iterations, |(q, _, _)| A::mass_matrix(q)),
+        ArmKernel::Bias => run(ring, iterations, |(q, qd, _)| A::bias(q, qd)),
+        ArmKernel::InverseDynamics => run(ring, iterations, |(q, qd, qdd)| {
             A::inverse_dynamics(q, qd, qdd)
         }),
-        ArmKernel::ArmState => run(ring, iterations, |s| {
-            let (q, qd, _) = get(s);
+        ArmKernel::ArmState => run(ring, iterations, |(q, qd, _)| {
             ArmState::<N, M, K>::new::<A>(q, qd, &BENCH_CONFIG)
         }),
     }
 }
 
-/// Wall time of `iterations` calls of `part`.
-pub(super) fn time_part<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
-    part: TimedPart,
-    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
+/// [`time_arm`] for the arm with index `arm`, its inputs cut from the ring first (so the timed
+/// loop does not copy them).
+struct TimeArm<'a, P: Pair<M, NA>, const M: usize, const NA: usize> {
+    arm: usize,
+    kernel: ArmKernel,
+    ring: &'a [TickInputs<P, M, NA>],
     iterations: u64,
-) -> Result<Duration, String>
-where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
+    out: Option<Duration>,
+}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> KernelVisitor<M> for TimeArm<'_, P, M, NA> {
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt) {
+        if at.index != self.arm {
+            return;
+        }
+        let ring: Vec<([f64; N], [f64; N], [f64; N])> = self
+            .ring
+            .iter()
+            .map(|s| {
+                (
+                    segment::<N>(s.q.as_flat(), at.joints),
+                    segment::<N>(s.qd.as_flat(), at.joints),
+                    segment::<N>(s.qdd.as_flat(), at.joints),
+                )
+            })
+            .collect();
+        self.out = Some(time_arm::<A, N, M, K>(self.kernel, &ring, self.iterations));
+    }
+}
+
+/// Wall time of `iterations` calls of `part`.
+pub(super) fn time_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
+    part: TimedPart,
+    ring: &[TickInputs<P, M, NA>],
+    iterations: u64,
+) -> Result<Duration, String> {
     Ok(match part {
-        TimedPart::Arm { arm: 0, kernel } => {
-            time_arm::<A1, N1, M, K1, _>(kernel, ring, iterations, |s| (&s.q1, &s.qd1, &s.qdd1))
-        }
-        TimedPart::Arm { arm: 1, kernel } => {
-            time_arm::<A2, N2, M, K2, _>(kernel, ring, iterations, |s| (&s.q2, &s.qd2, &s.qdd2))
-        }
-        TimedPart::Arm { arm, .. } => {
-            return Err(std::format!("arm index {arm} (expected 0 or 1)"));
+        TimedPart::Arm { arm, kernel } => {
+            let mut v = TimeArm {
+                arm,
+                kernel,
+                ring,
+                iterations,
+                out: None,
+            };
+            <P::Arms as ArmSet<M, NA>>::for_each_kernel(&mut v);
+            v.out
+                .ok_or_else(|| format!("arm index {arm} (the pair has {NA} arms)"))?
         }
         part => {
-            let mut scratch = PartScratch::default();
-            run(ring, iterations, |s| {
-                call_tick_part::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(part, s, &mut scratch)
-            })
+            let mut scratch = PartScratch::<P, M, NA>::default();
+            run(ring, iterations, |s| call_tick_part(part, s, &mut scratch))
         }
     })
 }
 
 /// What the tick-level parts write between calls: the torque output and the tracking integrator.
-#[derive(Clone, Copy, Debug)]
-pub struct PartScratch<const N12: usize, const M: usize> {
-    pub tau: [f64; N12],
-    pub tracking: TrackingState<M>,
+pub struct PartScratch<P: Pair<M, NA>, const M: usize, const NA: usize> {
+    pub tau: P::Joints,
+    pub tracking: TrackingState<P::Eps>,
 }
 
-impl<const N12: usize, const M: usize> Default for PartScratch<N12, M> {
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> Default for PartScratch<P, M, NA> {
     fn default() -> Self {
         PartScratch {
-            tau: [0.0; N12],
+            tau: P::Joints::ZERO,
             tracking: TrackingState::default(),
         }
     }
@@ -246,94 +244,49 @@ impl<const N12: usize, const M: usize> Default for PartScratch<N12, M> {
 /// result passed to `black_box`: the one definition of what each part runs, shared by
 /// [`time_part`] and the criterion benches. Per-arm parts do nothing here.
 #[inline(always)]
-pub fn call_tick_part<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
+pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
     part: TimedPart,
-    s: &TickInputs<N1, N2, N12, M, NR, K1, K2>,
-    scratch: &mut PartScratch<N12, M>,
-) where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
-    type C<
-        P,
-        A1,
-        A2,
-        const N1: usize,
-        const N2: usize,
-        const N12: usize,
-        const M: usize,
-        const NR: usize,
-        const K1: usize,
-        const K2: usize,
-    > = Cc<P, A1, A2, N1, N2, N12, M, NR, K1, K2>;
+    s: &TickInputs<P, M, NA>,
+    scratch: &mut PartScratch<P, M, NA>,
+) {
+    type C<P, const M: usize, const NA: usize> = Cc<P, M, NA>;
     let cfg = BENCH_CONFIG;
     match part {
         TimedPart::Arm { .. } => {}
         TimedPart::State => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(
-                &s.q, &s.qd, &cfg,
-            ));
+            black_box(&C::<P, M, NA>::state(&s.q, &s.qd, &cfg));
         }
         TimedPart::TrackingCommand => {
-            black_box(
-                &C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::tracking_command(
-                    &s.state,
-                    &s.reference,
-                    &s.eps_d,
-                    Some(&s.eps_meas),
-                    &bench_gains::<M>(),
-                    BENCH_DT,
-                    &mut scratch.tracking,
-                ),
-            );
+            black_box(&C::<P, M, NA>::tracking_command(
+                &s.state,
+                &s.reference,
+                &s.eps_d,
+                Some(&s.eps_meas),
+                &bench_gains::<M>(),
+                BENCH_DT,
+                &mut scratch.tracking,
+            ));
         }
         TimedPart::ControlId => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_id(
-                &s.state, &s.tau_p, &s.tau_f,
-            ));
+            black_box(&C::<P, M, NA>::control_id(&s.state, &s.tau_p, &s.tau_f));
         }
         TimedPart::Matrices => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(
-                &s.state,
-            ));
+            black_box(&C::<P, M, NA>::matrices(&s.state));
         }
         TimedPart::ControlPaper => {
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_paper(
-                &s.mats, &s.tau_p, &s.tau_f,
-            ));
+            black_box(&C::<P, M, NA>::control_paper(&s.mats, &s.tau_p, &s.tau_f));
         }
         TimedPart::PaperTick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&s.q, &s.qd, &cfg);
-            let mx = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::matrices(&st);
-            black_box(&C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::control_paper(
-                &mx, &s.tau_p, &s.tau_f,
-            ));
+            let st = C::<P, M, NA>::state(&s.q, &s.qd, &cfg);
+            let mx = C::<P, M, NA>::matrices(&st);
+            black_box(&C::<P, M, NA>::control_paper(&mx, &s.tau_p, &s.tau_f));
         }
         TimedPart::Tick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::tick(
-                &s.q,
-                &s.qd,
-                &s.tau_p,
-                &s.tau_f,
-                &cfg,
-                &mut scratch.tau,
-            );
+            let st = C::<P, M, NA>::tick(&s.q, &s.qd, &s.tau_p, &s.tau_f, &cfg, &mut scratch.tau);
             let _ = black_box((st, &scratch.tau));
         }
         TimedPart::TrackTick => {
-            let st = C::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
+            let st = C::<P, M, NA>::track_tick(
                 &s.q,
                 &s.qd,
                 &s.reference,
@@ -353,31 +306,15 @@ pub fn call_tick_part<
 /// Latency (ns) of each of `iterations` `track_tick` calls, cycling through `ring`, after a
 /// warm-up of one pass (at least 1000 ticks). Each tick is timed on its own with
 /// [`Instant`], so the values include the clock's own cost (see [`timer_overhead_ns`]).
-pub(super) fn tick_latencies<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
-    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
+pub(super) fn tick_latencies<P: Pair<M, NA>, const M: usize, const NA: usize>(
+    ring: &[TickInputs<P, M, NA>],
     iterations: usize,
-) -> Vec<f64>
-where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
+) -> Vec<f64> {
     let gains = bench_gains::<M>();
     let mut ts = TrackingState::default();
-    let mut tau = [0.0; N12];
-    let mut tick = |s: &TickInputs<N1, N2, N12, M, NR, K1, K2>, tau: &mut [f64; N12]| {
-        Cc::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
+    let mut tau = P::Joints::ZERO;
+    let mut tick = |s: &TickInputs<P, M, NA>, tau: &mut P::Joints| {
+        Cc::<P, M, NA>::track_tick(
             black_box(&s.q),
             black_box(&s.qd),
             black_box(&s.reference),
@@ -402,7 +339,6 @@ where
     }
     out
 }
-
 /// Median cost (ns) of timing an empty region with [`Instant`] (what [`tick_latencies`] values
 /// include on top of the tick).
 pub fn timer_overhead_ns() -> f64 {

@@ -21,7 +21,7 @@ use super::kinematics::object_pose;
 use super::rnea::bias;
 use super::util::{PLANAR_ROWS, select_entries, select_rows};
 use super::{ReferenceError, check_vec};
-use crate::model::PairModel;
+use coopdyn_runtime::model::PairModel;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Solution of the closed-chain forward dynamics.

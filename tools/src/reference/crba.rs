@@ -6,7 +6,7 @@
 use super::kinematics::forward_kinematics;
 use super::rnea::body_world;
 use super::util::skew;
-use crate::model::{ArmModel, JointKind};
+use coopdyn_runtime::model::{ArmModel, JointKind};
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
 use std::vec::Vec;
 

@@ -4,13 +4,13 @@
 //!
 //! Design: the object enters the closed-chain model only through `Λ = blkdiag(m I, K_c)` and
 //! `[−m g; ω × K_c ω]` (U eq. 43–46), both linear in `(m, K_c)` and both stored in the
-//! [`State`](crate::closed_chain::State) (`lambda`, `y_bias`). The plant therefore evaluates the
+//! [`State`] (`lambda`, `y_bias`). The plant therefore evaluates the
 //! pair's own state and rescales those two fields (and `k_c`) before assembling the matrices, at
 //! run time, with no second set of generated constants. A disturbance wrench `w` on the object
 //! (at its CM, world) turns the object equation into `Λẍ + y_bias = L f_c + w`, i.e.
 //! `y_bias ← y_bias − w`.
 
-use crate::closed_chain::State;
+use coopdyn_runtime::closed_chain::{Pair, State};
 use nalgebra::SVector;
 
 /// Plant parameters (what differs from the controller's model).
@@ -52,17 +52,7 @@ impl<const M: usize> PlantParams<M> {
     /// Rescale the object quantities of a state computed with the nominal model into the
     /// plant's, and apply the disturbance. Linear task coordinates are the first 3 (2 when
     /// planar, `M = 3`), angular the rest.
-    pub fn apply<
-        const N1: usize,
-        const N2: usize,
-        const N12: usize,
-        const NR: usize,
-        const K1: usize,
-        const K2: usize,
-    >(
-        &self,
-        s: &mut State<N1, N2, N12, M, NR, K1, K2>,
-    ) {
+    pub fn apply<P: Pair<M, NA>, const NA: usize>(&self, s: &mut State<P, M, NA>) {
         if self.mass_factor == 1.0
             && self.inertia_factor == 1.0
             && self.disturbance.iter().all(|x| *x == 0.0)

@@ -1,20 +1,18 @@
 //! Scenario runner (`std`): builds the references of a named scenario from the pair's home, runs
 //! the firmware-shaped loop (fixed step, preallocated state, the tick's status checked every
-//! step) on a [`Simulator`], and records every sample. [`SimDyn`] is the object-safe face of it,
-//! implemented for every [`ClosedChain`] instantiation, so the CLI and the tests can run any
-//! compiled-in pair by name.
+//! step) on a [`Simulator`], and records every sample. [`SimDyn`] is the object-safe face of it
+//! (the registry's entries implement it), so the CLI and the tests can run any compiled-in pair by
+//! name.
 
 use super::trajectory::{LoadCycle, MAX_MOVES, Move, Path};
 use super::{ControlHold, PlantParams, SimConfig, Simulator};
-use crate::arm::Arm;
-use crate::closed_chain::linalg::{log_so3, mat3};
-use crate::closed_chain::{ClosedChain, Config, Gains, PairConsts, TrackingState};
-use crate::model::PairModel;
+use coopdyn_runtime::closed_chain::linalg::{expand_vec, log_so3, mat3};
+use coopdyn_runtime::closed_chain::{
+    ArmSet, ClosedChain, Config, Flat, Gains, MAX_ARMS, Pair, TrackingState,
+};
+use coopdyn_runtime::model::PairModel;
 use nalgebra::{Matrix3, SVector, Vector3};
-use std::format;
-use std::string::String;
 use std::time::Instant;
-use std::vec::Vec;
 
 /// The object trajectory of a scenario.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,7 +98,7 @@ impl Scenario {
 pub struct Sample {
     /// Time (s).
     pub t: f64,
-    /// Joint positions (arm 1 then arm 2).
+    /// Joint positions (the arms' joints stacked).
     pub q: Vec<f64>,
     /// Object CM position (m).
     pub p: [f64; 3],
@@ -112,22 +110,24 @@ pub struct Sample {
     pub rot_d: [f64; 3],
     /// Pose error `[p_d − p; log(R_d Rᵀ)]`.
     pub error: [f64; 6],
-    /// The plant's ε (forward dynamics) and its reference ε_d.
-    pub eps: [f64; 6],
-    /// ε_d.
-    pub eps_d: [f64; 6],
-    /// Applied joint torques (arm 1 then arm 2).
+    /// The plant's ε (forward dynamics), one spatial 6-vector per block (arm k + 1 against arm 1).
+    pub eps: Vec<[f64; 6]>,
+    /// ε_d, likewise.
+    pub eps_d: Vec<[f64; 6]>,
+    /// Applied joint torques (the arms' joints stacked).
     pub tau: Vec<f64>,
-    /// Contact wrench parts: `Φ_1 Y`, `Φ_2 Y` (motion-inducing), `Ψ_1 ε`, `Ψ_2 ε` (internal).
-    pub wrench: [[f64; 6]; 4],
+    /// Contact wrench parts per arm: `Φ_i Y` (motion-inducing).
+    pub wrench_motion: Vec<[f64; 6]>,
+    /// Contact wrench parts per arm: `Σ_k Ψ_ik ε_k` (internal).
+    pub wrench_internal: Vec<[f64; 6]>,
     /// Closure errors at the sample: position (m), rotation (rad), velocity.
     pub closure: [f64; 3],
-    /// The step's integration drift before projection: tip-2 pose, tip-2 twist (`|·|∞`).
+    /// The step's integration drift before projection: tip pose, tip twist (`|·|∞`, worst arm).
     pub drift: [f64; 2],
     /// Wall time of the tick (`track_tick`) at this sample (ns).
     pub tick_ns: u64,
     /// Control status bits.
-    pub status: u16,
+    pub status: u64,
 }
 
 /// A recorded run.
@@ -141,19 +141,26 @@ pub struct Record {
     pub planar: bool,
     /// Step (s).
     pub dt: f64,
-    /// Joint names, arm 1 then arm 2.
+    /// Joint names, the arms' joints stacked.
     pub joints: Vec<String>,
-    /// Joints of arm 1 (the first `arm1_dof` of `joints` and of each `tau`).
-    pub arm1_dof: usize,
+    /// Joints per arm (`joints` and each `tau` hold arm 1's first, then arm 2's, …).
+    pub arm_dofs: Vec<usize>,
     /// Samples.
     pub samples: Vec<Sample>,
     /// Union of the control statuses seen.
-    pub status_union: u16,
+    pub status_union: u64,
 }
 
 fn spatial<const M: usize>(v: &SVector<f64, M>) -> [f64; 6] {
-    let e = crate::closed_chain::linalg::expand_vec::<M>(v);
+    let e = expand_vec::<M>(v);
     core::array::from_fn(|i| e[i])
+}
+
+/// The blocks of an `ε`-sized vector as spatial 6-vectors.
+fn spatial_blocks<const M: usize>(v: &[f64]) -> Vec<[f64; 6]> {
+    v.chunks(M)
+        .map(|b| spatial::<M>(&SVector::from_fn(|i, _| b.get(i).copied().unwrap_or(0.0))))
+        .collect()
 }
 
 fn arr3(v: &Vector3<f64>) -> [f64; 3] {
@@ -228,20 +235,25 @@ pub fn scenario_path(sc: &Scenario, p_h: &Vector3<f64>, r_h: &Matrix3<f64>, plan
 }
 
 /// The scenario's load cycle: squeeze to `−squeeze` (0.5–1.5 s), pull to `+pull` (2.5–3.5 s),
-/// release (4.5–5.5 s), along the home tip-1 → tip-2 direction fixed in the object.
-pub fn scenario_load(sc: &Scenario, u_world: &Vector3<f64>, r_h: &Matrix3<f64>) -> LoadCycle {
+/// release (4.5–5.5 s), block k along the home direction from tip 1 to tip k + 1 (`u_world[k]`),
+/// fixed in the object.
+pub fn scenario_load(sc: &Scenario, u_world: &[Vector3<f64>], r_h: &Matrix3<f64>) -> LoadCycle {
     if sc.squeeze == 0.0 && sc.pull == 0.0 {
         return LoadCycle::ZERO;
     }
-    let n = u_world.norm();
-    let u = if n > 1e-9 { u_world / n } else { Vector3::x() };
-    let ub = r_h.transpose() * u;
+    let mut dirs_body = [[1.0, 0.0, 0.0]; MAX_ARMS - 1];
+    for (d, u_world) in dirs_body.iter_mut().zip(u_world) {
+        let n = u_world.norm();
+        let u = if n > 1e-9 { u_world / n } else { Vector3::x() };
+        *d = arr3(&(r_h.transpose() * u));
+    }
     let mut steps = [(0.0, 0.0, 0.0); MAX_MOVES];
     steps[0] = (0.5, 1.0, -sc.squeeze);
     steps[1] = (2.5, 1.0, sc.squeeze + sc.pull);
     steps[2] = (4.5, 1.0, -sc.pull);
     LoadCycle {
-        dir_body: arr3(&ub),
+        dirs_body,
+        blocks: u_world.len().min(MAX_ARMS - 1),
         steps,
         count: 3,
     }
@@ -249,40 +261,19 @@ pub fn scenario_load(sc: &Scenario, u_world: &Vector3<f64>, r_h: &Matrix3<f64>) 
 
 /// Run `sc` on the pair from its home at rest; `progress` gets the completed fraction now and
 /// then. Stops with an error when the tick or the plant reports a fatal status.
-pub fn run_scenario<
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
+pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
     sc: &Scenario,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Record, String> {
-    type Sim<
-        P,
-        A1,
-        A2,
-        const N1: usize,
-        const N2: usize,
-        const N12: usize,
-        const M: usize,
-        const NR: usize,
-        const K1: usize,
-        const K2: usize,
-    > = Simulator<P, A1, A2, N1, N2, N12, M, NR, K1, K2>;
+    type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
     let model = &P::MODEL;
+    let n = <P::Joints as Flat>::LEN;
     let home = model
         .home
         .ok_or_else(|| format!("pair '{}' has no home pose in its pair.toml", model.name))?;
-    if home.len() != N12 {
+    if home.len() != n {
         return Err(format!(
-            "pair '{}': home has {} entries, expected {N12}",
+            "pair '{}': home has {} entries, expected {n}",
             model.name,
             home.len()
         ));
@@ -293,12 +284,17 @@ pub fn run_scenario<
     if !(sc.dt > 0.0 && sc.duration >= 0.0) {
         return Err("the scenario needs dt > 0 and a duration ≥ 0".into());
     }
-    let q0: [f64; N12] = core::array::from_fn(|i| home[i]);
+    let q0 = P::Joints::from_fn(|i| home[i]);
     let cfg = Config::DEFAULT;
-    let s0 = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&q0, &[0.0; N12], &cfg);
+    let s0 = Cc::<P, M, NA>::state(&q0, &P::Joints::ZERO, &cfg);
     let (p_h, r_h) = (s0.p_o, s0.rot_o);
     let path = scenario_path(sc, &p_h, &r_h, model.planar);
-    let load = scenario_load(sc, &(s0.arm2.tip_pos() - s0.arm1.tip_pos()), &r_h);
+    let tips = <P::Arms as ArmSet<M, NA>>::tips(&s0.tick.arms);
+    let dirs: Vec<Vector3<f64>> = tips[1..]
+        .iter()
+        .map(|t| Vector3::from(t.p) - Vector3::from(tips[0].p))
+        .collect();
+    let load = scenario_load(sc, &dirs, &r_h);
     let r_start = mat3(&path.reference::<M>(0.0).rot);
     let plant = PlantParams::<M> {
         mass_factor: sc.mass_factor,
@@ -312,7 +308,7 @@ pub fn run_scenario<
         hold: sc.hold,
         ..SimConfig::default()
     };
-    let mut sim = Sim::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::new(q0, [0.0; N12], sim_cfg, plant);
+    let mut sim = Simulator::<P, M, NA>::new(q0, P::Joints::ZERO, sim_cfg, plant);
     let gains = Gains::<M> {
         kp: SVector::repeat(sc.kp),
         kd: SVector::repeat(sc.kd),
@@ -320,7 +316,7 @@ pub fn run_scenario<
         ki_eps: SVector::zeros(),
         eps_integral_limit: 0.0,
     };
-    let mut ts = TrackingState::<M>::default();
+    let mut ts = TrackingState::<P::Eps>::default();
     let n_steps = (sc.duration / sc.dt).round() as usize;
     let mut rec = Record {
         pair: model.name.into(),
@@ -332,51 +328,46 @@ pub fn run_scenario<
             .iter()
             .flat_map(|a| a.joints.iter().map(|j| j.name.into()))
             .collect(),
-        arm1_dof: N1,
+        arm_dofs: <P::Arms as ArmSet<M, NA>>::DOFS.to_vec(),
         samples: Vec::with_capacity(n_steps + 1),
         status_union: 0,
     };
     let mut tick_ns = 0u64;
     let dt = sc.dt;
     for k in 0..=n_steps {
-        let s = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::state(&sim.q, &sim.qd, &cfg);
+        let s = Cc::<P, M, NA>::state(&sim.q, &sim.qd, &cfg);
+        let q_now = sim.q.as_flat().to_vec();
         let t = sim.t;
         let r = path.reference::<M>(t);
         let rd = mat3(&r.rot);
-        let e = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::pose_error(&s, &r);
-        let eps_d = load.eps::<M>(t, &rd);
-        let mut ctrl =
-            |t: f64, q: &[f64; N12], qd: &[f64; N12], sample: bool, tau: &mut [f64; N12]| {
-                let r = path.reference::<M>(t);
-                let eps_d = load.eps::<M>(t, &mat3(&r.rot));
-                let start = sample.then(Instant::now);
-                let st = ClosedChain::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>::track_tick(
-                    q, qd, &r, &eps_d, None, &gains, dt, &mut ts, &cfg, tau,
-                );
-                if let Some(s0) = start {
-                    tick_ns = s0.elapsed().as_nanos() as u64;
-                }
-                st
-            };
+        let e = Cc::<P, M, NA>::pose_error(&s, &r);
+        let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &rd);
+        let mut ctrl = |t: f64, q: &P::Joints, qd: &P::Joints, sample: bool, tau: &mut P::Joints| {
+            let r = path.reference::<M>(t);
+            let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &mat3(&r.rot));
+            let start = sample.then(Instant::now);
+            let st = Cc::<P, M, NA>::track_tick(
+                q, qd, &r, &eps_d, None, &gains, dt, &mut ts, &cfg, tau,
+            );
+            if let Some(s0) = start {
+                tick_ns = s0.elapsed().as_nanos() as u64;
+            }
+            st
+        };
         let rep = sim.step(&mut ctrl);
-        let w = |v: &SVector<f64, M>| spatial(v);
         rec.samples.push(Sample {
             t,
-            q: s.arm1.q.iter().chain(s.arm2.q.iter()).copied().collect(),
+            q: q_now,
             p: arr3(&s.p_o),
             p_d: r.p,
             rot: arr3(&log_so3(&(s.rot_o * r_start.transpose()))),
             rot_d: arr3(&log_so3(&(rd * r_start.transpose()))),
             error: spatial(&e),
-            eps: spatial(&rep.eps),
-            eps_d: spatial(&eps_d),
-            tau: rep.tau.to_vec(),
-            wrench: [
-                w(&rep.wrench_motion[0]),
-                w(&rep.wrench_motion[1]),
-                w(&rep.wrench_internal[0]),
-                w(&rep.wrench_internal[1]),
-            ],
+            eps: spatial_blocks::<M>(rep.eps.as_flat()),
+            eps_d: spatial_blocks::<M>(eps_d.as_flat()),
+            tau: rep.tau.as_flat().to_vec(),
+            wrench_motion: rep.wrench_motion.iter().map(spatial).collect(),
+            wrench_internal: rep.wrench_internal.iter().map(spatial).collect(),
             closure: [
                 rep.closure.position,
                 rep.closure.rotation,
@@ -408,37 +399,12 @@ pub fn run_scenario<
     Ok(rec)
 }
 
-/// Object-safe scenario runner of one pair.
+/// Object-safe scenario runner of one pair (the registry's entries implement it).
 pub trait SimDyn: Sync {
     /// The pair.
     fn model(&self) -> &'static PairModel;
     /// [`run_scenario`] on this pair.
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String>;
-}
-
-impl<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
-> SimDyn for ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>
-where
-    P: PairConsts + Sync,
-    A1: Arm<N1> + Sync,
-    A2: Arm<N2> + Sync,
-{
-    fn model(&self) -> &'static PairModel {
-        P::MODEL_REF
-    }
-    fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String> {
-        run_scenario::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(sc, progress)
-    }
 }
 
 /// Result of the decoupling experiment (U §7, eq. 68–69).
@@ -482,8 +448,10 @@ pub fn decoupling(
         let ra = exp_rv(&Vector3::from(a.rot));
         let rb = exp_rv(&Vector3::from(b.rot));
         dr = dr.max(log_so3(&(rb * ra.transpose())).norm());
-        for i in 0..6 {
-            de = de.max((b.eps[i] - b.eps_d[i]).abs());
+        for (e, e_d) in b.eps.iter().zip(&b.eps_d) {
+            for i in 0..6 {
+                de = de.max((e[i] - e_d[i]).abs());
+            }
         }
     }
     Ok(Decoupling {

@@ -3,7 +3,7 @@
 
 use super::kinematics::{ArmFrames, forward_kinematics};
 use super::{ReferenceError, check_vec};
-use crate::model::{ArmModel, Inertia, JointKind};
+use coopdyn_runtime::model::{ArmModel, Inertia, JointKind};
 use nalgebra::{DVector, Matrix3, Vector3};
 use std::vec::Vec;
 

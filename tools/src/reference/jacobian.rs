@@ -4,7 +4,7 @@
 use super::kinematics::{ArmFrames, forward_kinematics};
 use super::util::{PLANAR_ROWS, select_entries, select_rows};
 use super::{ReferenceError, check_vec};
-use crate::model::{ArmModel, JointKind};
+use coopdyn_runtime::model::{ArmModel, JointKind};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Column `j` of the point Jacobian of world point `x` (linear part only).

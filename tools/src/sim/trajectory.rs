@@ -6,9 +6,9 @@
 // `!(d > 0.0)` is deliberate: a NaN duration is a step.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::closed_chain::ObjectReference;
-use crate::closed_chain::linalg::{restrict_vec, skew};
-use nalgebra::{Matrix3, SVector, Vector3, Vector6};
+use coopdyn_runtime::closed_chain::linalg::{restrict_vec, skew};
+use coopdyn_runtime::closed_chain::{Flat, MAX_ARMS, ObjectReference};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Minimum-jerk blend `s(t)` from 0 to 1 over `[t0, t0 + duration]` with its first two time
 /// derivatives: `s = 10τ³ − 15τ⁴ + 6τ⁵`, `τ = (t − t0)/duration` clamped to `[0, 1]` (so the
@@ -157,7 +157,7 @@ impl Path {
                     w += wk;
                     pm *= axis_angle(&ax, m.angle * s);
                 }
-                let rot = pm * crate::closed_chain::linalg::mat3(r0);
+                let rot = pm * coopdyn_runtime::closed_chain::linalg::mat3(r0);
                 PathSample {
                     p,
                     rot,
@@ -176,7 +176,7 @@ impl Path {
                 let (s, c) = (libm::sin(xi * t), libm::cos(xi * t));
                 let (r, x2) = (*radius, xi * xi);
                 let gamma = r1 * s;
-                let rot = axis_angle(&Vector3::z(), gamma) * crate::closed_chain::linalg::mat3(r0);
+                let rot = axis_angle(&Vector3::z(), gamma) * coopdyn_runtime::closed_chain::linalg::mat3(r0);
                 PathSample {
                     p: Vector3::new(centre[0] + r * c, centre[1] + r * s, *z),
                     rot,
@@ -199,14 +199,17 @@ impl Path {
     }
 }
 
-/// Load cycle of the internal wrench: `ε_d(t) = [R_d(t) u · f(t); 0]`, a force of signed magnitude
-/// `f(t)` along the object-fixed unit direction `u` (for the squeeze direction take `u` from tip 1
-/// to tip 2: with every distribution kind arm 2's internal force is `ε_f`, so `f > 0` pulls the
-/// object apart and `f < 0` squeezes it). `f(t) = Σ_k Δ_k s_k(t)` with minimum-jerk steps.
+/// Load cycle of the internal wrench: block `k` of `ε_d(t)` (arm `k + 1` against arm 1) is
+/// `[R_d(t) u_k · f(t); 0]`, a force of signed magnitude `f(t)` along the object-fixed unit
+/// direction `u_k` (for the squeeze direction take `u_k` from tip 1 to tip `k + 1`: with every
+/// distribution kind the force part of `ε_k` is arm `k + 1`'s internal force, so `f > 0` pulls the
+/// object apart and `f < 0` squeezes it). `f(t) = Σ_j Δ_j s_j(t)` with minimum-jerk steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoadCycle {
-    /// Direction `u` in the object frame (normalised when used).
-    pub dir_body: [f64; 3],
+    /// Directions `u_k` in the object frame (normalised when used), one per block of `ε`.
+    pub dirs_body: [[f64; 3]; MAX_ARMS - 1],
+    /// Blocks of `ε` (arms − 1) the cycle fills.
+    pub blocks: usize,
     /// Steps `(t0, duration, Δ)` of the force level (N); the first `count` are used.
     pub steps: [(f64, f64, f64); MAX_MOVES],
     /// How many of `steps` are used.
@@ -216,7 +219,8 @@ pub struct LoadCycle {
 impl LoadCycle {
     /// No internal wrench.
     pub const ZERO: LoadCycle = LoadCycle {
-        dir_body: [1.0, 0.0, 0.0],
+        dirs_body: [[1.0, 0.0, 0.0]; MAX_ARMS - 1],
+        blocks: 0,
         steps: [(0.0, 0.0, 0.0); MAX_MOVES],
         count: 0,
     };
@@ -229,9 +233,22 @@ impl LoadCycle {
             .sum()
     }
 
-    /// `ε_d(t)` in task coordinates, with the object orientation `rot` (world ← object).
-    pub fn eps<const M: usize>(&self, t: f64, rot: &Matrix3<f64>) -> SVector<f64, M> {
-        let f = rot * unit(&self.dir_body) * self.level(t);
-        restrict_vec::<M>(&Vector6::new(f[0], f[1], f[2], 0.0, 0.0, 0.0))
+    /// `ε_d(t)` (every block, task coordinates), with the object orientation `rot` (world ←
+    /// object).
+    pub fn eps<E: Flat, const M: usize>(&self, t: f64, rot: &Matrix3<f64>) -> E {
+        let level = self.level(t);
+        let mut out = E::ZERO;
+        for (block, dir) in out
+            .as_flat_mut()
+            .chunks_mut(M)
+            .zip(self.dirs_body.iter().take(self.blocks))
+        {
+            let f = rot * unit(dir) * level;
+            let e = restrict_vec::<M>(&Vector6::new(f[0], f[1], f[2], 0.0, 0.0, 0.0));
+            for (o, x) in block.iter_mut().zip(e.iter()) {
+                *o = *x;
+            }
+        }
+        out
     }
 }

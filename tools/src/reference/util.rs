@@ -1,7 +1,7 @@
 //! Small helpers shared by the reference modules: pose conversion, skew matrices, Rodrigues'
 //! formula, the rotation logarithm, URDF rpy.
 
-use crate::model::Pose;
+use coopdyn_runtime::model::Pose;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Rotation matrix of a [`Pose`] (stored row-major).
