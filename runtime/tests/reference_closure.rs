@@ -12,7 +12,7 @@ use nalgebra::DVector;
 use reference_fixtures::*;
 
 fn task_err(pair: &PairModel, q: &DVector<f64>) -> DVector<f64> {
-    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap();
+    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap()[0];
     let e = DVector::from_column_slice(&[dp[0], dp[1], dp[2], dr[0], dr[1], dr[2]]);
     if pair.planar {
         DVector::from_fn(3, |i, _| e[PLANAR_ROWS[i]])
@@ -24,7 +24,7 @@ fn task_err(pair: &PairModel, q: &DVector<f64>) -> DVector<f64> {
 #[test]
 fn fixtures_close_at_home() {
     for pair in all_pairs(Distribution::Orthogonal) {
-        let (dp, dr) = closure_error(pair, pair.home.unwrap()).unwrap();
+        let (dp, dr) = closure_error(pair, pair.home.unwrap()).unwrap()[0];
         assert!(
             dp.amax() < 1e-14 && dr.amax() < 1e-14,
             "{}: {dp} {dr}",
@@ -47,7 +47,7 @@ fn random_states_are_closure_consistent() {
                 .unwrap_or_else(|e| panic!("{}: {e}", pair.name));
             moved = moved.max((&s.q - &home).amax());
             // Positions: the object poses coincide (all 6 components, also for planar pairs).
-            let (dp, dr) = closure_error(pair, s.q.as_slice()).unwrap();
+            let (dp, dr) = closure_error(pair, s.q.as_slice()).unwrap()[0];
             assert!(
                 dp.amax() < 1e-12 && dr.amax() < 1e-12,
                 "{}: {dp} {dr}",

@@ -137,7 +137,7 @@ fn kkt_satisfies_arm_and_object_equations() {
 
 /// Closure error in task coordinates.
 fn task_err(pair: &PairModel, q: &DVector<f64>) -> DVector<f64> {
-    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap();
+    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap()[0];
     let e = DVector::from_column_slice(&[dp[0], dp[1], dp[2], dr[0], dr[1], dr[2]]);
     if pair.planar {
         DVector::from_fn(3, |i, _| e[PLANAR_ROWS[i]])

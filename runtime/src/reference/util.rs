@@ -111,3 +111,49 @@ pub fn pinv(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let tol = smax * 1e-13 * (m.nrows().max(m.ncols()) as f64);
     svd.pseudo_inverse(tol).ok()
 }
+
+/// `a·b` as the unevaluated sum `p + e` (exact; Dekker's TwoProduct through a fused multiply-add).
+fn two_product(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    (p, a.mul_add(b, -p))
+}
+
+/// `a + b` as the unevaluated sum `s + e` (exact; Knuth's TwoSum).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let z = s - a;
+    (s, (a - (s - z)) + (b - z))
+}
+
+/// Inverse of a square matrix, accurate to about one rounding of its entries: a full-pivoting LU
+/// inverse `X`, then steps of iterative refinement `X ← X + X(I − A X)` whose residual `I − A X`
+/// is computed as if in twice the working precision (compensated dot products, Ogita–Rump–Oishi
+/// 2005, "Accurate sum and dot product", Algorithm Dot2; refinement: Higham, *Accuracy and
+/// Stability of Numerical Algorithms*, §14.3). `None` if `a` is not square or is singular.
+///
+/// A plain LU inverse leaves errors of a few units in the last place even where the exact
+/// inverse has structural zeros and ones; refined, such entries come out (nearly) exact.
+pub fn accurate_inverse(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return None;
+    }
+    let mut x = a.clone().full_piv_lu().try_inverse()?;
+    if x.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    for _ in 0..2 {
+        let r = DMatrix::from_fn(n, n, |i, j| {
+            let (mut s, mut c) = (if i == j { 1.0 } else { 0.0 }, 0.0);
+            for k in 0..n {
+                let (p, e) = two_product(-a[(i, k)], x[(k, j)]);
+                let (t, f) = two_sum(s, p);
+                s = t;
+                c += f + e;
+            }
+            s + c
+        });
+        x += &x * r;
+    }
+    Some(x)
+}

@@ -9,6 +9,10 @@ use coopdyn_runtime::reference::kinematics::tip_pose;
 use coopdyn_runtime::reference::util::{make_pose, pose_rot, pose_xyz, rpy_to_rot};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
+pub mod chain;
+pub mod n_arms;
+pub mod two_arm_golden;
+
 pub const NAMES: [&str; 8] = ["j1", "j2", "j3", "j4", "j5", "j6", "j7", "j8"];
 
 fn leak<T>(v: Vec<T>) -> &'static [T] {
@@ -163,30 +167,59 @@ pub fn random_planar_arm(seed: u64, n: usize, base: Pose) -> ArmModel {
 /// from arm 1's grasp and the two tip poses there.
 pub fn closed_pair(
     name: &'static str,
-    mut a1: ArmModel,
-    mut a2: ArmModel,
+    a1: ArmModel,
+    a2: ArmModel,
     q_home: Vec<f64>,
     grasp1: Pose,
     object: Inertia,
     distribution: Distribution,
     planar: bool,
 ) -> &'static PairModel {
-    let n1 = a1.dof();
-    a1.grasp = grasp1;
-    let (p1, r1) = tip_pose(&a1, &q_home[..n1]).unwrap();
-    let (p2, r2) = tip_pose(&a2, &q_home[n1..]).unwrap();
+    closed_group(
+        name,
+        vec![a1, a2],
+        q_home,
+        grasp1,
+        object,
+        distribution,
+        planar,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+/// Build a pair of N arms whose chain closes at `q_home` (arm 1's joints, then arm 2's, …): every
+/// arm k ≥ 2 gets the grasp that puts the object where arm 1 holds it, from the tip poses there.
+pub fn closed_group(
+    name: &'static str,
+    mut arms: Vec<ArmModel>,
+    q_home: Vec<f64>,
+    grasp1: Pose,
+    object: Inertia,
+    distribution: Distribution,
+    planar: bool,
+) -> &'static PairModel {
+    let n1 = arms[0].dof();
+    arms[0].grasp = grasp1;
+    let (p1, r1) = tip_pose(&arms[0], &q_home[..n1]).unwrap();
     // object in world
     let ro = r1 * pose_rot(&grasp1);
     let po = p1 + r1 * pose_xyz(&grasp1);
-    // grasp2 = T_tip2^{-1} T_o
-    let g_rot = r2.transpose() * ro;
-    let g_xyz = r2.transpose() * (po - p2);
-    a2.grasp = make_pose(&g_rot, &g_xyz);
+    let mut o = n1;
+    for a in arms.iter_mut().skip(1) {
+        let n = a.dof();
+        let (p2, r2) = tip_pose(a, &q_home[o..o + n]).unwrap();
+        o += n;
+        // grasp_k = T_tip_k^{-1} T_o
+        let g_rot = r2.transpose() * ro;
+        let g_xyz = r2.transpose() * (po - p2);
+        a.grasp = make_pose(&g_rot, &g_xyz);
+    }
+    assert_eq!(o, q_home.len(), "{name}: home length");
     Box::leak(Box::new(PairModel {
         name,
         gravity: [0.0, 0.0, -9.81],
         planar,
-        arms: Box::leak(Box::new([a1, a2])),
+        arms: leak(arms),
         object,
         distribution,
         home: Some(leak(q_home)),
