@@ -7,11 +7,11 @@
 
 use crate::dense;
 use crate::reference::{self, ReferenceError, SampleOptions};
+use coopdyn_runtime::arm::Arm;
 use coopdyn_runtime::closed_chain::{
     ArmAt, ArmSet, ArmState, ArmVisitor, ClosedChain, ClosedChainMatrices, Config, Flat, Pair,
     State,
 };
-use coopdyn_runtime::arm::Arm;
 use coopdyn_runtime::model::JointKind;
 use nalgebra::{DMatrix, DVector, SMatrix};
 
@@ -237,7 +237,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ChainChecks for ClosedChai
 
     fn check_distribution(s: &State<P, M, NA>) -> Result<f64, ReferenceError> {
         let model = P::MODEL;
-        let rd = reference::distribution_matrices(&model.distribution, &core::array::from_fn(|i| s.r[i]), model.planar)?;
+        let rd = reference::distribution_matrices(&model.distribution, &s.r, model.planar)?;
         let dd = dense::distribution(&s.dist);
         let e = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).amax() / b.amax().max(1.0);
         Ok([
@@ -262,13 +262,9 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ChainChecks for ClosedChai
         let mats = Self::matrices(&s);
         let tau_id = Self::control_id(&s, tau_p, tau_f);
         let tau_paper = Self::control_paper(&mats, tau_p, tau_f);
-        let kkt = reference::kkt_forward_dynamics(
-            &model,
-            q.as_flat(),
-            qd.as_flat(),
-            tau_id.as_flat(),
-        )?;
-        let rd = reference::distribution_matrices(&model.distribution, &core::array::from_fn(|i| s.r[i]), model.planar)?;
+        let kkt =
+            reference::kkt_forward_dynamics(&model, q.as_flat(), qd.as_flat(), tau_id.as_flat())?;
+        let rd = reference::distribution_matrices(&model.distribution, &s.r, model.planar)?;
         let eps_kkt = kkt.eps(&rd);
         // ν̇: object part from the KKT unknowns, null-space part W q̈ + Ẇ q̇.
         let mut null = NullRates {

@@ -8,7 +8,7 @@ mod closed_chain_support;
 
 use closed_chain_support::fixtures::KIND_IDS;
 use coopdyn_runtime::closed_chain::Config;
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use nalgebra::SVector;
 
 const TOL: f64 = 1e-9;

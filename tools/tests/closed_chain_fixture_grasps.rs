@@ -2,7 +2,7 @@
 mod closed_chain_support;
 use closed_chain_support::fixtures::*;
 use coopdyn_runtime::model::ArmModel;
-use coopdyn_runtime::reference::{
+use coopdyn_tools::reference::{
     kinematics::tip_pose,
     task_jacobian,
     util::{pose_rot, pose_xyz},

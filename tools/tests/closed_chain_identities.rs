@@ -3,7 +3,7 @@
 mod closed_chain_support;
 
 use coopdyn_runtime::closed_chain::Config;
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 
 const STATES: usize = 50;
 

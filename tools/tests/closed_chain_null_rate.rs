@@ -13,7 +13,7 @@ use coopdyn_runtime::arm::Arm;
 use coopdyn_runtime::closed_chain::arm_state::ArmState;
 use coopdyn_runtime::closed_chain::status::Config;
 use coopdyn_runtime::model::ArmModel;
-use coopdyn_runtime::reference::XorShift64;
+use coopdyn_tools::reference::XorShift64;
 
 /// The planar 5R fixture without its last link: one redundant joint for the planar task.
 const ARM_4: ArmModel = arm(

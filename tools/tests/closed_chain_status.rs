@@ -5,7 +5,7 @@ use closed_chain_support::pairs::{Cc53, Cc66, CcSm};
 use coopdyn_runtime::closed_chain::{
     Config, Gains, ObjectReference, SafeOutput, Status, TrackingState,
 };
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 type Cc = Cc66<1>;

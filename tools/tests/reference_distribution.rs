@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)]
 mod reference_fixtures;
 use coopdyn_runtime::model::Distribution;
-use coopdyn_runtime::reference::{
+use coopdyn_tools::reference::{
     ReferenceError, XorShift64, distribution_matrices, l_block, pair_distribution,
 };
 use nalgebra::{DMatrix, DVector, Vector3};

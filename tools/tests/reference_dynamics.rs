@@ -3,7 +3,7 @@
 
 mod reference_fixtures;
 use coopdyn_runtime::model::{ArmModel, JointKind, Pose};
-use coopdyn_runtime::reference::{
+use coopdyn_tools::reference::{
     ReferenceError, XorShift64, bias, crba, gravity_torque, kinetic_energy, potential_energy, rnea,
 };
 use nalgebra::{DMatrix, DVector};

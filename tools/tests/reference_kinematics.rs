@@ -3,8 +3,8 @@
 
 mod reference_fixtures;
 use coopdyn_runtime::model::JointKind;
-use coopdyn_runtime::reference::util::{log_so3, rpy_to_rot};
-use coopdyn_runtime::reference::{ReferenceError, XorShift64, jacobian, jacobian_dot_qd, tip_pose};
+use coopdyn_tools::reference::util::{log_so3, rpy_to_rot};
+use coopdyn_tools::reference::{ReferenceError, XorShift64, jacobian, jacobian_dot_qd, tip_pose};
 use nalgebra::{DVector, Matrix3, Vector3};
 use reference_fixtures::*;
 
@@ -225,7 +225,7 @@ fn bad_inputs_are_errors_not_panics() {
 
 #[test]
 fn log_so3_round_trips_including_near_pi() {
-    use coopdyn_runtime::reference::util::axis_angle;
+    use coopdyn_tools::reference::util::axis_angle;
     let mut rng = XorShift64::new(3);
     for i in 0..2000 {
         let axis = Vector3::new(

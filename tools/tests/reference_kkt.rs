@@ -7,8 +7,8 @@
 #![allow(clippy::needless_range_loop)]
 mod reference_fixtures;
 use coopdyn_runtime::model::{ArmModel, Distribution, Inertia, JointModel, PairModel};
-use coopdyn_runtime::reference::util::{PLANAR_ROWS, pinv, pose_xyz};
-use coopdyn_runtime::reference::{
+use coopdyn_tools::reference::util::{PLANAR_ROWS, pinv, pose_xyz};
+use coopdyn_tools::reference::{
     ClosedState, ReferenceError, SampleOptions, XorShift64, closure_error, distribution_matrices,
     grasp_vectors, jacobian, jacobian_dot_qd, kinetic_energy, kkt_forward_dynamics, object_pose,
     potential_energy, rnea, tip_pose,
@@ -23,12 +23,8 @@ fn states(pair: &PairModel, seed: u64, n: usize) -> Vec<ClosedState> {
     let mut rng = || xs.next_f64();
     (0..n)
         .map(|_| {
-            coopdyn_runtime::reference::random_closed_state(
-                pair,
-                &mut rng,
-                &SampleOptions::default(),
-            )
-            .unwrap()
+            coopdyn_tools::reference::random_closed_state(pair, &mut rng, &SampleOptions::default())
+                .unwrap()
         })
         .collect()
 }
@@ -137,7 +133,7 @@ fn kkt_satisfies_arm_and_object_equations() {
 
 /// Closure error in task coordinates.
 fn task_err(pair: &PairModel, q: &DVector<f64>) -> DVector<f64> {
-    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap();
+    let (dp, dr) = closure_error(pair, q.as_slice()).unwrap()[0];
     let e = DVector::from_column_slice(&[dp[0], dp[1], dp[2], dr[0], dr[1], dr[2]]);
     if pair.planar {
         DVector::from_fn(3, |i, _| e[PLANAR_ROWS[i]])

@@ -8,9 +8,9 @@ use closed_chain_support::pairs::*;
 use coopdyn_runtime::closed_chain::linalg::log_so3;
 use coopdyn_runtime::closed_chain::{ClosedChain, Config, PairConsts};
 use coopdyn_runtime::model::{Inertia, PairModel};
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
-use coopdyn_runtime::sim::trajectory::{LoadCycle, Move, Path, min_jerk};
-use coopdyn_runtime::sim::{Noise, PlantParams, ProjectionOptions, project_closure};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::sim::trajectory::{LoadCycle, Move, Path, min_jerk};
+use coopdyn_tools::sim::{Noise, PlantParams, ProjectionOptions, project_closure};
 use nalgebra::SVector;
 
 const MF: f64 = 1.1;

@@ -96,7 +96,10 @@ impl<const M: usize> KernelVisitor<M> for Project<'_> {
             let rr = r1 * v3(&g.xyz);
             let j = A::jacobian(&q_i);
             let t = SMatrix::<f64, 6, N>::from_fn(|r, c| j[r][c]) * SVector::from(qd_i);
-            let (v1, w) = (Vector3::new(t[0], t[1], t[2]), Vector3::new(t[3], t[4], t[5]));
+            let (v1, w) = (
+                Vector3::new(t[0], t[1], t[2]),
+                Vector3::new(t[3], t[4], t[5]),
+            );
             self.object = Some(Object {
                 p: v3(&p1) + rr,
                 rot: r1 * mat3(&g.rot),
@@ -171,12 +174,8 @@ pub fn project_closure<P: Pair<M, NA>, const M: usize, const NA: usize>(
     qd: &mut P::Joints,
     opts: &ProjectionOptions,
 ) -> ProjectionReport {
-    let grasps: [Pose; NA] = core::array::from_fn(|i| {
-        P::MODEL
-            .arms
-            .get(i)
-            .map_or(Pose::IDENTITY, |a| a.grasp)
-    });
+    let grasps: [Pose; NA] =
+        core::array::from_fn(|i| P::MODEL.arms.get(i).map_or(Pose::IDENTITY, |a| a.grasp));
     let mut v = Project {
         grasps: &grasps,
         q: q.as_flat_mut(),

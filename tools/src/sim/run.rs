@@ -342,18 +342,19 @@ pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
         let rd = mat3(&r.rot);
         let e = Cc::<P, M, NA>::pose_error(&s, &r);
         let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &rd);
-        let mut ctrl = |t: f64, q: &P::Joints, qd: &P::Joints, sample: bool, tau: &mut P::Joints| {
-            let r = path.reference::<M>(t);
-            let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &mat3(&r.rot));
-            let start = sample.then(Instant::now);
-            let st = Cc::<P, M, NA>::track_tick(
-                q, qd, &r, &eps_d, None, &gains, dt, &mut ts, &cfg, tau,
-            );
-            if let Some(s0) = start {
-                tick_ns = s0.elapsed().as_nanos() as u64;
-            }
-            st
-        };
+        let mut ctrl =
+            |t: f64, q: &P::Joints, qd: &P::Joints, sample: bool, tau: &mut P::Joints| {
+                let r = path.reference::<M>(t);
+                let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &mat3(&r.rot));
+                let start = sample.then(Instant::now);
+                let st = Cc::<P, M, NA>::track_tick(
+                    q, qd, &r, &eps_d, None, &gains, dt, &mut ts, &cfg, tau,
+                );
+                if let Some(s0) = start {
+                    tick_ns = s0.elapsed().as_nanos() as u64;
+                }
+                st
+            };
         let rep = sim.step(&mut ctrl);
         rec.samples.push(Sample {
             t,

@@ -176,7 +176,8 @@ impl Path {
                 let (s, c) = (libm::sin(xi * t), libm::cos(xi * t));
                 let (r, x2) = (*radius, xi * xi);
                 let gamma = r1 * s;
-                let rot = axis_angle(&Vector3::z(), gamma) * coopdyn_runtime::closed_chain::linalg::mat3(r0);
+                let rot = axis_angle(&Vector3::z(), gamma)
+                    * coopdyn_runtime::closed_chain::linalg::mat3(r0);
                 PathSample {
                     p: Vector3::new(centre[0] + r * c, centre[1] + r * s, *z),
                     rot,

@@ -4,7 +4,7 @@
 
 use coopdyn_runtime::arm::TipKinematics;
 use coopdyn_runtime::model::ArmModel;
-use coopdyn_runtime::reference;
+use coopdyn_tools::reference;
 use nalgebra::DMatrix;
 
 fn nan3() -> ([f64; 3], [[f64; 3]; 3]) {
