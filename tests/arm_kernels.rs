@@ -1,12 +1,12 @@
 //! Every generated per-arm kernel of every compiled-in pair against the independent generic
-//! implementation (`coopdyn_runtime::reference`, dynamic nalgebra types) on 1000 random states,
+//! implementation (`coopdyn_tools::reference`, dynamic nalgebra types) on 1000 random states,
 //! and against finite differences and cross-kernel identities.
 
 mod support;
 
 use coopdyn_runtime::kernels::ArmKernels;
-use coopdyn_runtime::reference;
-use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_tools::reference;
+use coopdyn_tools::reference::closure::XorShift64;
 use nalgebra::{DMatrix, DVector, Matrix3};
 use support::{random_q, random_vec, rel_err, row_major};
 

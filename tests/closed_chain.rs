@@ -7,7 +7,7 @@
 
 use coopdyn_runtime::closed_chain::{Config, PairConsts};
 use coopdyn_runtime::model::{Distribution, PairModel};
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use nalgebra::SVector;
 
 fn states() -> usize {

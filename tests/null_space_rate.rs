@@ -17,7 +17,7 @@ mod support;
 use coopdyn_runtime::arm::Arm;
 use coopdyn_runtime::closed_chain::arm_state::{ArmState, Factor};
 use coopdyn_runtime::closed_chain::status::Config;
-use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_tools::reference::closure::XorShift64;
 use support::{random_q, random_vec};
 
 const STATES: usize = 1000;

@@ -14,8 +14,8 @@ mod support;
 use coopdyn_runtime::closed_chain::linalg::task_index;
 use coopdyn_runtime::closed_chain::object::{generic_object_kinematics, generic_object_wrenches};
 use coopdyn_runtime::closed_chain::{PairConsts, TipStates};
-use coopdyn_runtime::reference::closure::XorShift64;
-use coopdyn_runtime::reference::util::axis_angle;
+use coopdyn_tools::reference::closure::XorShift64;
+use coopdyn_tools::reference::util::axis_angle;
 use nalgebra::{Matrix3, SVector, Vector3};
 use support::rel_err;
 

@@ -11,8 +11,8 @@
 #![allow(clippy::needless_range_loop)]
 mod sim_support;
 
-use coopdyn_runtime::sim::ControlHold;
-use coopdyn_runtime::sim::run::{PathKind, Scenario};
+use coopdyn_tools::sim::ControlHold;
+use coopdyn_tools::sim::run::{PathKind, Scenario};
 use sim_support::{norm, pairs};
 
 const OFFSET: [f64; 6] = [0.02, -0.01, 0.015, 0.02, 0.0, -0.01];

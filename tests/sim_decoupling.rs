@@ -4,8 +4,8 @@
 //! (1e-9 relative to the cycle's amplitude).
 mod sim_support;
 
-use coopdyn_runtime::sim::ControlHold;
-use coopdyn_runtime::sim::run::{PathKind, Scenario, decoupling};
+use coopdyn_tools::sim::ControlHold;
+use coopdyn_tools::sim::run::{PathKind, Scenario, decoupling};
 
 #[test]
 fn object_motion_does_not_see_the_internal_wrench() {

@@ -84,7 +84,7 @@ macro_rules! soak {
             use super::*;
             use coopdyn_generated::$pair as generated;
             use coopdyn_runtime::closed_chain::{Gains, ObjectReference, TrackingState};
-            use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+            use coopdyn_tools::reference::{SampleOptions, XorShift64};
             use nalgebra::SVector;
 
             const N1: usize = generated::arm1::DOF;

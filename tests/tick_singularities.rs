@@ -13,7 +13,7 @@ mod ur5_singularities {
     use super::support::{LAX, finite};
     use coopdyn_generated::ur5_pair as generated;
     use coopdyn_runtime::closed_chain::{Config, Status};
-    use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+    use coopdyn_tools::reference::{SampleOptions, XorShift64};
     use nalgebra::SVector;
     type Cc = generated::ClosedChain;
 

@@ -7,7 +7,7 @@
 //! Run with `cargo test --release --features all-pairs --test tick_state_reuse`.
 
 use coopdyn_runtime::closed_chain::Config;
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 
 /// Forces the damped fallback on every state (conditioning threshold above any pivot ratio).
 const DAMPED: Config = Config {

@@ -9,7 +9,7 @@
 //! Run with `cargo test --release --features all-pairs --test tick_status`.
 
 use coopdyn_runtime::closed_chain::{Config, SafeOutput, Status};
-use coopdyn_runtime::reference::{SampleOptions, XorShift64};
+use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use support::{LAX, finite};
 
 mod support;
@@ -462,7 +462,7 @@ macro_rules! pair_tests {
             /// non-finite values.
             #[test]
             fn simulator_with_bad_states_and_torques() {
-                use coopdyn_runtime::sim::{PlantParams, SimConfig};
+                use coopdyn_tools::sim::{PlantParams, SimConfig};
                 let (q, qd) = states(14, 1)[0];
                 let cases: [(&str, f64, f64); 4] = [
                     ("nan torque", f64::NAN, 0.0),

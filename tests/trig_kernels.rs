@@ -12,7 +12,7 @@ mod support;
 
 use coopdyn_runtime::arm::{Arm, jacobian_rate};
 use coopdyn_runtime::model::JointKind;
-use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_tools::reference::closure::XorShift64;
 use support::{random_q, random_vec, rel_err};
 
 const STATES: usize = 1000;

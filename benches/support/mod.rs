@@ -1,11 +1,11 @@
-//! Bench support: the runtime's generic reference implementation (`coopdyn_runtime::reference`,
+//! Bench support: the runtime's generic reference implementation (`coopdyn_tools::reference`,
 //! nalgebra dynamic types) behind the typed [`Arm`] interface, so the same generic closed-chain
 //! layer can be instantiated with reference kernels and timed against the generated ones.
 
 use coopdyn_runtime::arm::{Arm, TipKinematics};
 use coopdyn_runtime::closed_chain::PairConsts;
 use coopdyn_runtime::model::ArmModel;
-use coopdyn_runtime::reference;
+use coopdyn_tools::reference;
 use nalgebra::DMatrix;
 use std::marker::PhantomData;
 

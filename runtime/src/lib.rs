@@ -9,7 +9,6 @@ pub mod closed_chain;
 pub mod kernels;
 pub mod model;
 
-
 /// Uniform numbers in [−1, 1) from a xorshift sequence, for the unit tests (the reference
 /// implementation's `XorShift64` needs `std`).
 #[cfg(test)]

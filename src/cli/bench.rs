@@ -116,7 +116,11 @@ pub fn run(name: &str, opts: &Options) -> Result<(), String> {
     let arms = cc.dofs().len();
     let mut head = format!("{:<18}", "kernel");
     for i in 1..=arms {
-        head.push_str(&format!(" {:>7} {:>10}", format!("ops{i}"), format!("ns{i}")));
+        head.push_str(&format!(
+            " {:>7} {:>10}",
+            format!("ops{i}"),
+            format!("ns{i}")
+        ));
     }
     print_line(&head)?;
     let fmt_ops = |o: Option<usize>| o.map_or_else(|| "-".to_string(), |n| n.to_string());
@@ -124,7 +128,11 @@ pub fn run(name: &str, opts: &Options) -> Result<(), String> {
         let mut line = format!("{:<18}", kernel.name());
         for arm in 0..arms {
             let t = ns_per_call(cc, TimedPart::Arm { arm, kernel }, &states)?;
-            line.push_str(&format!(" {:>7} {:>10.1}", fmt_ops(ops(pair, arm, kernel)), t));
+            line.push_str(&format!(
+                " {:>7} {:>10.1}",
+                fmt_ops(ops(pair, arm, kernel)),
+                t
+            ));
         }
         print_line(&line)?;
     }

@@ -2,7 +2,7 @@
 //! matrix evaluators (for the bounds the tests derive).
 #![allow(dead_code)]
 
-use coopdyn_runtime::sim::run::SimDyn;
+use coopdyn_tools::sim::run::SimDyn;
 
 /// `λ_min(ΓᵀDΓ)` of the nominal model at `q` (at rest).
 pub type MinInertia = fn(&[f64]) -> f64;

@@ -3,7 +3,7 @@
 
 use coopdyn_runtime::closed_chain::Config;
 use coopdyn_runtime::model::ArmModel;
-use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_tools::reference::closure::XorShift64;
 
 /// Normwise relative error `‖a − b‖∞ / ‖b‖∞` (absolute when `b` is exactly zero).
 pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {

@@ -144,7 +144,11 @@ impl Blocks {
 
     /// `Σ_i Ψ_ikᵀ t_i`, constraint block `k` (`A q̇`'s rows `M(k − 1)…`).
     fn psi_t_times(&self, k: usize, t: &[[Expr; 6]]) -> [Expr; 6] {
-        sum(self.psi.iter().zip(t).map(|(p, ti)| mat_vec(&tr(&p[k]), ti)))
+        sum(self
+            .psi
+            .iter()
+            .zip(t)
+            .map(|(p, ti)| mat_vec(&tr(&p[k]), ti)))
     }
 }
 

@@ -36,7 +36,10 @@ struct Args(Vec<(String, usize, u16)>);
 
 impl Args {
     fn borrowed(&self) -> Vec<(&str, usize, u16)> {
-        self.0.iter().map(|(n, l, s)| (n.as_str(), *l, *s)).collect()
+        self.0
+            .iter()
+            .map(|(n, l, s)| (n.as_str(), *l, *s))
+            .collect()
     }
 }
 

@@ -44,10 +44,16 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
     let eps = m * (count - 1);
     // `load_pair` refuses arms with fewer joints than the task dimension, so no underflow.
     let members = n.iter().zip(&arm_mods).map(|(&d, module)| {
-        let (dl, kl) = (Literal::usize_unsuffixed(d), Literal::usize_unsuffixed(d - m));
+        let (dl, kl) = (
+            Literal::usize_unsuffixed(d),
+            Literal::usize_unsuffixed(d - m),
+        );
         quote!(::coopdyn_runtime::closed_chain::Member<#module::Kernels, #dl, #kl>)
     });
-    let (ml, nal) = (Literal::usize_unsuffixed(m), Literal::usize_unsuffixed(count));
+    let (ml, nal) = (
+        Literal::usize_unsuffixed(m),
+        Literal::usize_unsuffixed(count),
+    );
     let (ntl, nrl, nel) = (
         Literal::usize_unsuffixed(total),
         Literal::usize_unsuffixed(total - eps),

@@ -25,11 +25,7 @@ struct JointTorques<'a, const M: usize, const NA: usize> {
 
 impl<const M: usize, const NA: usize> ArmVisitor<M> for JointTorques<'_, M, NA> {
     #[inline(always)]
-    fn arm<A: Arm<N>, const N: usize, const K: usize>(
-        &mut self,
-        at: ArmAt,
-        s: &ArmState<N, M, K>,
-    ) {
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt, s: &ArmState<N, M, K>) {
         let zero = SVector::zeros();
         let (acc, f) = (
             self.acc.get(at.index).unwrap_or(&zero),

@@ -142,7 +142,8 @@ pub(crate) fn ll_inverse<const NA: usize>(r: &[Vector3<f64>; NA]) -> Matrix6<f64
         .copy_from(&(i3 * inv_n + e.transpose() * k * e * (inv_n * inv_n)));
     x.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&(-(e.transpose() * k) * inv_n));
-    x.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-(k * e) * inv_n));
+    x.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(-(k * e) * inv_n));
     x.fixed_view_mut::<3, 3>(3, 3).copy_from(&k);
     x
 }

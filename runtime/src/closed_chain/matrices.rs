@@ -112,8 +112,14 @@ fn dense<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> DenseView<'_
 
 /// First pass of the assembly: every block but the arms' mass matrices, and each arm's terms of
 /// `Φᵀ J̇ q̇`, `Φ̇ᵀ J q̇`, `Ψ̇ᵀ J q̇`, `Ψᵀ J̇ q̇` (summed afterwards in a fixed order).
-struct Blocks<'a, const M: usize, const NA: usize, const NT: usize, const NR: usize, const NE: usize>
-{
+struct Blocks<
+    'a,
+    const M: usize,
+    const NA: usize,
+    const NT: usize,
+    const NR: usize,
+    const NE: usize,
+> {
     dist: &'a super::DistributionBlocks<M, NA>,
     out: &'a mut Matrices<NT, NR, NE>,
     /// `G = Φᵀ J` (M×NT).
@@ -253,7 +259,10 @@ impl<const M: usize, const NA: usize, const NT: usize, const NR: usize, const NE
         out.hm_qd = gl * x;
         out.hv = g.transpose() * s.y_bias;
         for k in 1..NA {
-            let terms = psi_dot_twist.iter().chain(&psi_jdqd).map(|per_arm| per_arm[k]);
+            let terms = psi_dot_twist
+                .iter()
+                .chain(&psi_jdqd)
+                .map(|per_arm| per_arm[k]);
             let adot = terms.skip(1).fold(psi_dot_twist[0][k], |acc, t| acc + t);
             for r in 0..M {
                 out.adot_qd[M * (k - 1) + r] = adot[r];

@@ -69,13 +69,7 @@ pub trait Pair<const M: usize, const NA: usize>: 'static {
     /// Internal-wrench parameters `ε` and their commands `τ_f`: `SVector<f64, M(N − 1)>`.
     type Eps: Flat;
     /// The dense closed-chain matrices of the paper form, [`Matrices`] of the pair's sizes.
-    type Matrices: ClosedChainMatrices<
-            M,
-            NA,
-            Joints = Self::Joints,
-            Nu = Self::Nu,
-            Eps = Self::Eps,
-        >;
+    type Matrices: ClosedChainMatrices<M, NA, Joints = Self::Joints, Nu = Self::Nu, Eps = Self::Eps>;
 
     /// Object pose, twist and closure residuals from the tips ([`object`]); generated pairs emit
     /// this as a straight-line kernel, the default is the generic numeric version.
@@ -119,7 +113,10 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
             M == if P::MODEL.planar { 3 } else { 6 },
             "M must be 6 (3 for planar pairs)"
         );
-        assert!(P::MODEL.arms.len() == NA, "the model has a different arm count");
+        assert!(
+            P::MODEL.arms.len() == NA,
+            "the model has a different arm count"
+        );
         let dofs = <P::Arms as ArmSet<M, NA>>::DOFS;
         let mut i = 0;
         while i < NA {

@@ -82,7 +82,12 @@ where
     P: Pair<M, NA> + ?Sized,
 {
     let model = &P::MODEL;
-    let grasp = |i: usize| model.arms.get(i).map_or(crate::model::Pose::IDENTITY, |a| a.grasp);
+    let grasp = |i: usize| {
+        model
+            .arms
+            .get(i)
+            .map_or(crate::model::Pose::IDENTITY, |a| a.grasp)
+    };
     let rt: [Matrix3<f64>; NA] = core::array::from_fn(|i| mat3(&tips[i].rot));
     let r: [Vector3<f64>; NA] = core::array::from_fn(|i| rt[i] * v3(&grasp(i).xyz));
     let p_o = v3(&tips[0].p) + r[0];

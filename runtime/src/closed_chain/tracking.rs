@@ -68,11 +68,7 @@ struct NullDamping<'a> {
 
 impl<const M: usize> ArmVisitor<M> for NullDamping<'_> {
     #[inline(always)]
-    fn arm<A: Arm<N>, const N: usize, const K: usize>(
-        &mut self,
-        at: ArmAt,
-        s: &ArmState<N, M, K>,
-    ) {
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt, s: &ArmState<N, M, K>) {
         let wq = s.w * s.qd_vec();
         for (i, out) in sub_mut(self.out, at.null, K).iter_mut().enumerate() {
             *out = wq[i] * -self.k_null;
