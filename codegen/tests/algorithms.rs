@@ -10,8 +10,8 @@ use coopdyn_codegen::sym::{Expr, Input, Scope, c};
 #[path = "support/arm_model.rs"]
 mod arm_model;
 use arm_model::leak;
-use coopdyn_runtime::reference;
-use coopdyn_runtime::reference::closure::XorShift64;
+use coopdyn_tools::reference;
+use coopdyn_tools::reference::closure::XorShift64;
 
 fn rot_rpy(r: f64, p: f64, y: f64) -> [[f64; 3]; 3] {
     let (sr, cr, sp, cp, sy, cy) = (r.sin(), r.cos(), p.sin(), p.cos(), y.sin(), y.cos());

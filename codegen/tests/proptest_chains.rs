@@ -3,7 +3,7 @@
 //! 1–9 actuated joints) written as URDF TEXT, read and resolved by the frontend
 //! (`parse_urdf` + `resolve_chain`), run through the symbolic algorithms (evaluated by the DAG
 //! interpreter), and checked
-//! - against the runtime's numeric reference on the resolved model (`coopdyn_runtime::reference`),
+//! - against the runtime's numeric reference on the resolved model (`coopdyn_tools::reference`),
 //! - and against an independent link-by-link computation on the UNLUMPED URDF description
 //!   (nalgebra forward kinematics of every URDF link, its CM Jacobian, `D = Σ m JᵥᵀJᵥ + JωᵀIJω`,
 //!   the gravity torque `−Σ m Jᵥᵀ g`, the tip pose and geometric Jacobian),
@@ -22,7 +22,7 @@ use coopdyn_codegen::urdf::parse_urdf;
 #[path = "support/arm_model.rs"]
 mod arm_model;
 use arm_model::leak;
-use coopdyn_runtime::reference;
+use coopdyn_tools::reference;
 use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use std::path::Path;

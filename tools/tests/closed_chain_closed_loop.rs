@@ -8,6 +8,7 @@ mod closed_chain_support;
 
 use closed_chain_support::fixtures::KIND_IDS;
 use coopdyn_runtime::closed_chain::Config;
+use coopdyn_tools::checks::ChainChecks;
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use nalgebra::SVector;
 

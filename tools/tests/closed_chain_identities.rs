@@ -3,6 +3,7 @@
 mod closed_chain_support;
 
 use coopdyn_runtime::closed_chain::Config;
+use coopdyn_tools::checks::ChainChecks;
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
 
 const STATES: usize = 50;
@@ -18,17 +19,17 @@ macro_rules! identities_for_kind {
                 for _ in 0..STATES {
                     let (q, qd) = Cc::random_state(&mut rng, &opts).expect("closed state");
                     let s = Cc::state(&q, &qd, &cfg);
-                    assert!(s.status.is_ok(), "status {}", s.status);
+                    assert!(s.status().is_ok(), "status {}", s.status());
                     let r = Cc::check_identities(&s);
                     assert!(r.max() < 1e-11, "kind {} identities {:?}", $k, r);
                     let d = Cc::check_distribution(&s).unwrap();
                     assert!(d < 1e-13, "kind {} distribution vs reference {d:e}", $k);
                     assert!(
-                        s.closure.position < 1e-11 && s.closure.rotation < 1e-11,
+                        s.tick.closure.position < 1e-11 && s.tick.closure.rotation < 1e-11,
                         "{:?}",
-                        s.closure
+                        s.tick.closure
                     );
-                    assert!(s.closure.velocity < 1e-10, "{:?}", s.closure);
+                    assert!(s.tick.closure.velocity < 1e-10, "{:?}", s.tick.closure);
                 }
             });
         }

@@ -5,6 +5,7 @@ use closed_chain_support::pairs::{Cc53, Cc66, CcSm};
 use coopdyn_runtime::closed_chain::{
     Config, Gains, ObjectReference, SafeOutput, Status, TrackingState,
 };
+use coopdyn_tools::checks::ChainChecks;
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use nalgebra::{Matrix3, SVector, Vector3};
 
@@ -78,7 +79,7 @@ fn non_finite_inputs_are_fatal_with_safe_output() {
     // Forward dynamics with a non-finite torque.
     let s = Cc::state(&q, &qd, &cfg);
     let m = Cc::matrices(&s);
-    let mut t = SVector::<f64, 12>::zeros();
+    let mut t = [0.0f64; 12];
     t[0] = f64::NAN;
     let (qdd, eps, st) = Cc::forward_dynamics(&m, &t);
     assert!(st.is_fatal() && st.contains(Status::NON_FINITE_INPUT));
@@ -122,7 +123,7 @@ fn closure_violations_are_reported() {
     // Tolerances are honoured.
     let s = Cc::state(&q, &qd2, &cfg);
     let wide = Config {
-        closure_vel_tol: 2.0 * s.closure.velocity,
+        closure_vel_tol: 2.0 * s.tick.closure.velocity,
         ..cfg
     };
     assert!(Cc::tick(&q, &qd2, &tp, &tf, &wide, &mut tau).is_ok());
@@ -143,11 +144,11 @@ fn singular_jacobian_is_fatal_unless_damped() {
     let mut tau = [5.0; 6];
     let st = Sm::tick(&q, &qd, &tp, &tf, &cfg, &mut tau);
     assert!(
-        st.intersects(Status::ARM1_SINGULAR | Status::ARM1_ILL_CONDITIONED),
+        st.intersects(Status::arm_singular(0) | Status::arm_ill_conditioned(0)),
         "{st}"
     );
     assert!(
-        !st.intersects(Status::ARM2_SINGULAR | Status::ARM2_ILL_CONDITIONED),
+        !st.intersects(Status::arm_singular(1) | Status::arm_ill_conditioned(1)),
         "{st}"
     );
     assert!(st.is_fatal());
@@ -161,17 +162,17 @@ fn singular_jacobian_is_fatal_unless_damped() {
     assert!(tau.iter().all(|t| t.is_finite()));
     // Near-singular (not exactly): ill-conditioned by the pivot-ratio threshold.
     let q = [1e-9, 0.0, 0.0, -2.0, 1.0, 1.0];
-    let st = Sm::state(&q, &qd, &cfg).status;
+    let st = Sm::state(&q, &qd, &cfg).status();
     assert!(
-        st.contains(Status::ARM1_ILL_CONDITIONED) && st.is_fatal(),
+        st.contains(Status::arm_ill_conditioned(0)) && st.is_fatal(),
         "{st}"
     );
     // Redundant arm (planar 5R, two redundant degrees) stretched.
     type P = Cc53<3>;
     let q = [0.0, 0.0, 0.0, 0.0, 0.0, -2.0, 0.9, 0.7];
-    let st = P::state(&q, &[0.0; 8], &cfg).status;
+    let st = P::state(&q, &[0.0; 8], &cfg).status();
     assert!(
-        st.intersects(Status::ARM1_SINGULAR | Status::ARM1_ILL_CONDITIONED),
+        st.intersects(Status::arm_singular(0) | Status::arm_ill_conditioned(0)),
         "{st}"
     );
     assert!(st.is_fatal());

@@ -6,7 +6,8 @@ mod closed_chain_support;
 use closed_chain_support::fixtures::*;
 use closed_chain_support::pairs::*;
 use coopdyn_runtime::closed_chain::linalg::log_so3;
-use coopdyn_runtime::closed_chain::{ClosedChain, Config, PairConsts};
+use coopdyn_runtime::closed_chain::{ClosedChain, Config, Matrices, Member, Pair};
+use coopdyn_tools::checks::ChainChecks;
 use coopdyn_runtime::model::{Inertia, PairModel};
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
 use coopdyn_tools::sim::trajectory::{LoadCycle, Move, Path, min_jerk};
@@ -31,13 +32,18 @@ const fn scaled(o: Inertia) -> Inertia {
 
 /// The 6R + 6R fixture with the object scaled in its constants.
 struct Heavy;
-impl PairConsts for Heavy {
+impl Pair<6, 2> for Heavy {
     const MODEL: PairModel = PairModel {
-        object: scaled(<P66<3> as PairConsts>::MODEL.object),
-        ..<P66<3> as PairConsts>::MODEL
+        object: scaled(<P66<3> as Pair<6, 2>>::MODEL.object),
+        ..<P66<3> as Pair<6, 2>>::MODEL
     };
+    type Arms = (Member<Arm6A, 6, 0>, Member<Arm6B, 6, 0>);
+    type Joints = [f64; 12];
+    type Nu = SVector<f64, 6>;
+    type Eps = SVector<f64, 6>;
+    type Matrices = Matrices<12, 6, 6>;
 }
-type CcHeavy = ClosedChain<Heavy, Arm6A, Arm6B, 6, 6, 12, 6, 6, 0, 0>;
+type CcHeavy = ClosedChain<Heavy, 6, 2>;
 
 #[test]
 fn run_time_mismatch_equals_scaled_constants() {
@@ -54,7 +60,7 @@ fn run_time_mismatch_equals_scaled_constants() {
         plant.apply(&mut s);
         let m = Cc66::<3>::matrices(&s);
         let mh = CcHeavy::matrices(&CcHeavy::state(&q, &qd, &cfg));
-        let tau = SVector::<f64, 12>::from_fn(|i, _| (i as f64 - 5.0) * 0.7);
+        let tau: [f64; 12] = core::array::from_fn(|i| (i as f64 - 5.0) * 0.7);
         let (qdd, eps, st) = Cc66::<3>::forward_dynamics(&m, &tau);
         let (qddh, epsh, sth) = CcHeavy::forward_dynamics(&mh, &tau);
         assert!(st.is_ok() && sth.is_ok());
@@ -165,9 +171,9 @@ fn projection_restores_the_closure() {
             qp[i] += 1e-4 * (i as f64 - 6.5) / 7.0;
             qdp[i] += 1e-3 * ((i * 7) % 5) as f64;
         }
-        let before = Cc77::<1>::state(&qp, &qdp, &cfg).closure;
-        let rep = project_closure::<P77<1>, Arm7A, Arm7B, 7, 7, 14, 6>(&mut qp, &mut qdp, &opts);
-        let after = Cc77::<1>::state(&qp, &qdp, &cfg).closure;
+        let before = Cc77::<1>::state(&qp, &qdp, &cfg).tick.closure;
+        let rep = project_closure::<P77<1>, 6, 2>(&mut qp, &mut qdp, &opts);
+        let after = Cc77::<1>::state(&qp, &qdp, &cfg).tick.closure;
         assert!(rep.converged && !rep.failed, "{rep:?}");
         assert!(before.position > 1e-6 && before.velocity > 1e-5);
         assert!(

@@ -166,6 +166,9 @@ fn sum(mut terms: impl Iterator<Item = [Expr; 6]>) -> [Expr; 6] {
 /// by cofactors.
 fn lllt_inverse_times(r: &[V3], u: &[Expr; 6]) -> [Expr; 6] {
     let n = r.len() as f64;
+    // (Built first, as the two-arm kernels always did: the node order decides the emitted order
+    // of commutative operands.)
+    let d = (r.len() == 2).then(|| r[0] - r[1]);
     // Ē v = −(Σ r_i) × v, Ēᵀ v = (Σ r_i) × v.
     let total = r.iter().skip(1).fold(r[0], |s, ri| s + *ri);
     let uf = V3([u[0], u[1], u[2]]);
@@ -173,9 +176,8 @@ fn lllt_inverse_times(r: &[V3], u: &[Expr; 6]) -> [Expr; 6] {
     let e_uf = total.cross(&uf);
     // w = u_n − Ē u_f / N = u_n + (Σ r_i) × u_f / N.
     let w = V3(core::array::from_fn(|i| un.0[i] + (1.0 / n) * e_uf.0[i]));
-    let s = if r.len() == 2 {
+    let s = if let Some(d) = d {
         // s = K w = (2w + ½d(d·w))/(4 + |d|²), one division.
-        let d = r[0] - r[1];
         let inv_denom = c(1.0) / (4.0 + d.dot(&d));
         let half_dw = 0.5 * d.dot(&w);
         V3(core::array::from_fn(|i| {

@@ -219,3 +219,87 @@ impl Default for Config {
         Self::DEFAULT
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::string::ToString;
+    use std::vec::Vec;
+
+    fn names(s: Status) -> Vec<&'static str> {
+        s.names().collect()
+    }
+
+    #[test]
+    fn two_arm_names_keep_their_order() {
+        let all = Status::NON_FINITE_INPUT
+            | Status::arm_singular(0)
+            | Status::arm_singular(1)
+            | Status::arm_ill_conditioned(0)
+            | Status::arm_ill_conditioned(1)
+            | Status::DAMPED
+            | Status::CLOSURE_POSITION
+            | Status::CLOSURE_VELOCITY
+            | Status::MODEL_SINGULAR
+            | Status::NON_FINITE_OUTPUT
+            | Status::FATAL
+            | Status::JOINT_LIMIT
+            | Status::EFFORT_LIMIT;
+        assert_eq!(
+            names(all),
+            [
+                "non_finite_input",
+                "arm1_singular",
+                "arm2_singular",
+                "arm1_ill_conditioned",
+                "arm2_ill_conditioned",
+                "damped",
+                "closure_position",
+                "closure_velocity",
+                "model_singular",
+                "non_finite_output",
+                "fatal",
+                "joint_limit",
+                "effort_limit",
+            ]
+        );
+        assert_eq!(Status::OK.to_string(), "ok");
+        assert_eq!(
+            (Status::arm_ill_conditioned(0) | Status::FATAL).to_string(),
+            "arm1_ill_conditioned|fatal"
+        );
+    }
+
+    #[test]
+    fn every_arm_has_its_own_flags() {
+        let mut seen = Status::OK;
+        for i in 0..MAX_FLAGGED_ARMS {
+            let (s, ill) = (Status::arm_singular(i), Status::arm_ill_conditioned(i));
+            assert!(!seen.intersects(s) && !seen.intersects(ill), "arm {i} shares a bit");
+            assert_eq!(names(s), [SINGULAR_NAMES[i]]);
+            assert_eq!(names(ill), [ILL_NAMES[i]]);
+            assert!(s.any_arm_singular() && !s.any_arm_ill_conditioned());
+            assert!(ill.any_arm_ill_conditioned() && !ill.any_arm_singular());
+            seen |= s | ill;
+        }
+        assert_eq!(Status::arm_singular(2).to_string(), "arm3_singular");
+        assert_eq!(
+            Status::arm_ill_conditioned(23).to_string(),
+            "arm24_ill_conditioned"
+        );
+        // Arms beyond the flagged ones share the last flag instead of overflowing the shift.
+        assert_eq!(Status::arm_singular(100), Status::arm_singular(23));
+        // No arm flag overlaps a chain flag.
+        let chain = Status::NON_FINITE_INPUT
+            | Status::DAMPED
+            | Status::CLOSURE_POSITION
+            | Status::CLOSURE_VELOCITY
+            | Status::MODEL_SINGULAR
+            | Status::NON_FINITE_OUTPUT
+            | Status::FATAL
+            | Status::JOINT_LIMIT
+            | Status::EFFORT_LIMIT;
+        assert!(!seen.intersects(chain));
+        assert!(!chain.any_arm_singular() && !chain.any_arm_ill_conditioned());
+    }
+}

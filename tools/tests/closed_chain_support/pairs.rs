@@ -2,8 +2,9 @@
 
 use super::fixtures::*;
 use crate::reference_arm;
-use coopdyn_runtime::closed_chain::{ClosedChain, PairConsts};
+use coopdyn_runtime::closed_chain::{ClosedChain, Matrices, Member, Pair};
 use coopdyn_runtime::model::PairModel;
+use nalgebra::SVector;
 
 reference_arm!(Arm6A, 6, ARM_6A, G_SPATIAL);
 reference_arm!(Arm6B, 6, ARM_6B, G_SPATIAL);
@@ -16,7 +17,7 @@ reference_arm!(Arm3, 3, ARM_3, G_PLANAR);
 
 /// 6R + 6R spatial pair with distribution kind `K` (see `fixtures::kind`).
 pub struct P66<const K: u8>;
-impl<const K: u8> PairConsts for P66<K> {
+impl<const K: u8> Pair<6, 2> for P66<K> {
     const MODEL: PairModel = pair(
         "p66",
         G_SPATIAL,
@@ -26,12 +27,17 @@ impl<const K: u8> PairConsts for P66<K> {
         K,
         &HOME_66,
     );
+    type Arms = (Member<Arm6A, 6, 0>, Member<Arm6B, 6, 0>);
+    type Joints = [f64; 12];
+    type Nu = SVector<f64, 6>;
+    type Eps = SVector<f64, 6>;
+    type Matrices = Matrices<12, 6, 6>;
 }
-pub type Cc66<const K: u8> = ClosedChain<P66<K>, Arm6A, Arm6B, 6, 6, 12, 6, 6, 0, 0>;
+pub type Cc66<const K: u8> = ClosedChain<P66<K>, 6, 2>;
 
 /// 7R + 7R redundant spatial pair.
 pub struct P77<const K: u8>;
-impl<const K: u8> PairConsts for P77<K> {
+impl<const K: u8> Pair<6, 2> for P77<K> {
     const MODEL: PairModel = pair(
         "p77",
         G_SPATIAL,
@@ -41,12 +47,17 @@ impl<const K: u8> PairConsts for P77<K> {
         K,
         &HOME_77,
     );
+    type Arms = (Member<Arm7A, 7, 1>, Member<Arm7B, 7, 1>);
+    type Joints = [f64; 14];
+    type Nu = SVector<f64, 8>;
+    type Eps = SVector<f64, 6>;
+    type Matrices = Matrices<14, 8, 6>;
 }
-pub type Cc77<const K: u8> = ClosedChain<P77<K>, Arm7A, Arm7B, 7, 7, 14, 6, 8, 1, 1>;
+pub type Cc77<const K: u8> = ClosedChain<P77<K>, 6, 2>;
 
 /// Swain–Morris planar 3R + 3R.
 pub struct PSm<const K: u8>;
-impl<const K: u8> PairConsts for PSm<K> {
+impl<const K: u8> Pair<3, 2> for PSm<K> {
     const MODEL: PairModel = pair(
         "swain_morris",
         G_PLANAR,
@@ -56,12 +67,17 @@ impl<const K: u8> PairConsts for PSm<K> {
         K,
         &HOME_SM,
     );
+    type Arms = (Member<ArmSm1, 3, 0>, Member<ArmSm2, 3, 0>);
+    type Joints = [f64; 6];
+    type Nu = SVector<f64, 3>;
+    type Eps = SVector<f64, 3>;
+    type Matrices = Matrices<6, 3, 3>;
 }
-pub type CcSm<const K: u8> = ClosedChain<PSm<K>, ArmSm1, ArmSm2, 3, 3, 6, 3, 3, 0, 0>;
+pub type CcSm<const K: u8> = ClosedChain<PSm<K>, 3, 2>;
 
 /// Planar 5R + 3R (arm 1 has two redundant degrees).
 pub struct P53<const K: u8>;
-impl<const K: u8> PairConsts for P53<K> {
+impl<const K: u8> Pair<3, 2> for P53<K> {
     const MODEL: PairModel = pair(
         "p53",
         G_PLANAR,
@@ -71,8 +87,13 @@ impl<const K: u8> PairConsts for P53<K> {
         K,
         &HOME_53,
     );
+    type Arms = (Member<Arm5, 5, 2>, Member<Arm3, 3, 0>);
+    type Joints = [f64; 8];
+    type Nu = SVector<f64, 5>;
+    type Eps = SVector<f64, 3>;
+    type Matrices = Matrices<8, 5, 3>;
 }
-pub type Cc53<const K: u8> = ClosedChain<P53<K>, Arm5, Arm3, 5, 3, 8, 3, 5, 2, 0>;
+pub type Cc53<const K: u8> = ClosedChain<P53<K>, 3, 2>;
 
 /// Run `$body` with `$cc` bound to every pair type for distribution kind `$k` (a const u8).
 #[macro_export]
