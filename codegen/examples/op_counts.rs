@@ -7,7 +7,13 @@ fn main() {
     };
     match coopdyn_codegen::load_pair(std::path::Path::new(&path)) {
         Ok(pair) => {
-            let generated = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair));
+            let generated = match coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)) {
+                Ok(g) => g,
+                Err(e) => {
+                    eprintln!("{e}");
+                    std::process::exit(1);
+                }
+            };
             for (p, arm, kernel, ops) in generated.ops {
                 let owner = if arm == usize::MAX {
                     "pair".to_string()

@@ -407,26 +407,61 @@ pub fn tip_pose(arm: &Arm, q: &[f64]) -> Pose {
     compose(&t, &arm.tip)
 }
 
-/// Closure error at `q` (arm 1 then arm 2): (position error m, rotation error rad) between the
-/// object CM poses computed through each arm, `world <- base * FK * grasp`.
-///
-/// `(inf, inf)` when there are not two arms or `q` does not have N1 + N2 entries.
-pub fn closure_error(arms: &[Arm], q: &[f64]) -> (f64, f64) {
-    let [a1, a2] = arms else {
-        return (f64::INFINITY, f64::INFINITY);
-    };
-    if q.len() != a1.joints.len() + a2.joints.len() {
-        return (f64::INFINITY, f64::INFINITY);
-    }
-    let n1 = arms[0].joints.len();
-    let o1 = compose(&tip_pose(&arms[0], &q[..n1]), &arms[0].grasp);
-    let o2 = compose(&tip_pose(&arms[1], &q[n1..]), &arms[1].grasp);
+/// World `<-` object CM frame through `arm` at its joint positions `q`: `base * FK * grasp`.
+pub fn object_pose(arm: &Arm, q: &[f64]) -> Pose {
+    compose(&tip_pose(arm, q), &arm.grasp)
+}
+
+/// (position distance m, rotation angle rad) between two poses.
+fn pose_distance(a: &Pose, b: &Pose) -> (f64, f64) {
     let d = [
-        o1.xyz[0] - o2.xyz[0],
-        o1.xyz[1] - o2.xyz[1],
-        o1.xyz[2] - o2.xyz[2],
+        a.xyz[0] - b.xyz[0],
+        a.xyz[1] - b.xyz[1],
+        a.xyz[2] - b.xyz[2],
     ];
-    (norm(d), rotation_distance(&o1.rot, &o2.rot))
+    (norm(d), rotation_distance(&a.rot, &b.rot))
+}
+
+/// Closure errors at `q` (arm 1's joints, then arm 2's, …): for every arm k ≥ 2, in order, the
+/// (position error m, rotation error rad) between the object CM poses computed through arm 1
+/// and through arm k, `world <- base * FK * grasp`.
+///
+/// `None` when there are fewer than two arms or `q` does not have Σ N_i entries.
+pub fn closure_errors(arms: &[Arm], q: &[f64]) -> Option<Vec<(f64, f64)>> {
+    let total: usize = arms.iter().map(|a| a.joints.len()).sum();
+    if arms.len() < 2 || q.len() != total {
+        return None;
+    }
+    let mut at = 0;
+    let poses: Vec<Pose> = arms
+        .iter()
+        .map(|a| {
+            let o = object_pose(a, &q[at..at + a.joints.len()]);
+            at += a.joints.len();
+            o
+        })
+        .collect();
+    Some(
+        poses[1..]
+            .iter()
+            .map(|o| pose_distance(&poses[0], o))
+            .collect(),
+    )
+}
+
+/// The worst closure error at `q` over the arms k ≥ 2 ([`closure_errors`]): (largest position
+/// error m, largest rotation error rad); for two arms, arm 2's against arm 1's.
+///
+/// `(inf, inf)` when there are fewer than two arms or `q` does not have Σ N_i entries.
+pub fn closure_error(arms: &[Arm], q: &[f64]) -> (f64, f64) {
+    match closure_errors(arms, q) {
+        Some(e) => e.iter().fold((0.0f64, 0.0f64), |(p, r), &(dp, dr)| {
+            // NaN propagates (f64::max would drop it).
+            let pick = |m: f64, x: f64| if x.is_nan() || x > m { x } else { m };
+            (pick(p, dp), pick(r, dr))
+        }),
+        None => (f64::INFINITY, f64::INFINITY),
+    }
 }
 
 pub(crate) fn fmt_point(p: [f64; 3]) -> String {

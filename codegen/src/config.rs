@@ -1,14 +1,15 @@
-//! Reading `robots/<pair>/pair.toml` (schema: issue 2, README "pair.toml reference").
+//! Reading `robots/<pair>/pair.toml` (schema: README "pair.toml reference").
 //!
 //! Three passes, each reporting everything it finds:
 //! 1. TOML syntax (toml's error span becomes `line:column`);
 //! 2. the schema walk over a spanned view of the document ([`spans`]): every unknown key (with a
 //!    "did you mean" by edit distance) and every missing required key, with its table;
 //! 3. serde into `#[serde(deny_unknown_fields)]` structs for the types, then the semantic checks:
-//!    `name` is `[a-z0-9_]+`, exactly two `[[arm]]`, all numbers finite, object mass > 0, inertia
-//!    positive semi-definite and satisfying the triangle inequality, distribution kind one of
-//!    `master_slave | weighted | orthogonal | no_squeeze`, `c` given for `weighted` only, with two
-//!    entries `c_i >= 0` (0 allowed: that arm carries no share) and `|c1 + c2 - 1| <= 1e-9`.
+//!    `name` is `[a-z0-9_]+`, at least two `[[arm]]` (N arms, in order: SPEC.md §5), all numbers
+//!    finite, object mass > 0, inertia positive semi-definite and satisfying the triangle
+//!    inequality, distribution kind one of `master_slave | weighted | orthogonal | no_squeeze`, `c`
+//!    given for `weighted` only, with one entry per arm, `c_i >= 0` (0 allowed: that arm carries
+//!    no share) and `|c1 + … + cN - 1| <= 1e-9`.
 //!
 //! Defaults: `gravity = [0, 0, -9.81]`, `planar = false`, `base_pose` = identity, `base_link` =
 //! the URDF root (resolved in `chain`), missing `xyz`/`rpy` in a pose = zeros, missing inertia
@@ -315,16 +316,16 @@ pub fn parse_pair_config(path: &Path, text: &str) -> Result<PairConfig, Errors> 
             "use lower-case letters, digits and '_' only, e.g. name = \"ur5_pair\"",
         );
     }
-    if raw.arm.len() != 2 {
-        let msg = format!(
-            "there are {} [[arm]] tables, exactly 2 are needed",
-            raw.arm.len()
-        );
+    if raw.arm.len() < 2 {
+        let msg = match raw.arm.len() {
+            1 => "there is 1 [[arm]] table; at least 2 are needed".to_string(),
+            k => format!("there are {k} [[arm]] tables; at least 2 are needed"),
+        };
         bad(
             &cfg,
             "arm#1",
             msg,
-            "describe exactly two arms, each in its own [[arm]] table",
+            "describe at least two arms, each in its own [[arm]] table",
         );
     }
     if raw
@@ -416,12 +417,42 @@ pub fn parse_pair_config(path: &Path, text: &str) -> Result<PairConfig, Errors> 
         );
     }
     cfg.object.inertia = inertia;
-    let dist = distribution(&raw.distribution, &mut |k, msg, fix| bad(&cfg, k, msg, fix));
+    let arms = raw.arm.len();
+    let dist = distribution(&raw.distribution, arms, &mut |k, msg, fix| {
+        bad(&cfg, k, msg, fix)
+    });
     cfg.distribution = dist;
     errs.into_result(cfg)
 }
 
-fn distribution(d: &DistributionToml, bad: &mut dyn FnMut(&str, String, &str)) -> Distribution {
+/// `c1 + c2 + … + cN` (`c1, c2` for two arms), for messages.
+fn weight_names(n: usize, sep: &str) -> String {
+    (1..=n)
+        .map(|i| format!("c{i}"))
+        .collect::<Vec<_>>()
+        .join(sep)
+}
+
+/// The fix of a `c` problem for `n` arms: today's text for two arms.
+fn weights_fix(n: usize) -> String {
+    if n == 2 {
+        return "give c = [c1, c2] with c1, c2 >= 0 and c1 + c2 = 1, e.g. c = [0.5, 0.5]".into();
+    }
+    let equal = vec![format!("{}", 1.0 / n as f64); n].join(", ");
+    format!(
+        "give c = [{}] (one weight per arm) with every c_i >= 0 and {} = 1, e.g. c = [{equal}]",
+        weight_names(n, ", "),
+        weight_names(n, " + ")
+    )
+}
+
+/// `[distribution]` for a pair of `arms` arms (the weights of `weighted` are checked against that
+/// count when there are at least two arms; fewer is reported on its own).
+fn distribution(
+    d: &DistributionToml,
+    arms: usize,
+    bad: &mut dyn FnMut(&str, String, &str),
+) -> Distribution {
     const KINDS: [&str; 4] = ["master_slave", "weighted", "orthogonal", "no_squeeze"];
     let kind = d.kind.as_str();
     if !KINDS.contains(&kind) {
@@ -451,33 +482,48 @@ fn distribution(d: &DistributionToml, bad: &mut dyn FnMut(&str, String, &str)) -
             _ => Distribution::NoSqueeze,
         };
     }
+    // The weights' count is the pair's (or, when the arm count is itself wrong, what c gives).
+    let n = if arms >= 2 {
+        arms
+    } else {
+        d.c.as_ref().map_or(2, |c| c.len().max(2))
+    };
+    let fix = weights_fix(n);
     let Some(c) = &d.c else {
-        let fix = "add c = [c1, c2] with c1 + c2 = 1, e.g. c = [0.5, 0.5]";
-        bad("distribution", "kind = \"weighted\" needs c".into(), fix);
+        let fix = if n == 2 {
+            "add c = [c1, c2] with c1 + c2 = 1, e.g. c = [0.5, 0.5]".to_string()
+        } else {
+            format!("add {}", weights_fix(n).trim_start_matches("give "))
+        };
+        bad("distribution", "kind = \"weighted\" needs c".into(), &fix);
         return Distribution::MasterSlave;
     };
-    let fix = "give c = [c1, c2] with c1, c2 >= 0 and c1 + c2 = 1, e.g. c = [0.5, 0.5]";
-    if c.len() != 2 {
-        bad(
-            "distribution.c",
-            format!("c has {} entries, 2 are needed (one per arm)", c.len()),
-            fix,
+    if c.len() != n {
+        let entries = if c.len() == 1 { "entry" } else { "entries" };
+        let msg = format!(
+            "c has {} {entries}; the pair has {n} arms (one weight per arm)",
+            c.len()
         );
+        bad("distribution.c", msg, &fix);
         return Distribution::MasterSlave;
     }
-    let c = [c[0], c[1]];
+    let list = c.iter().map(|v| format!("{v}")).collect::<Vec<_>>();
     if c.iter().any(|v| !v.is_finite() || *v < 0.0) {
-        bad(
-            "distribution.c",
-            format!(
-                "c = [{}, {}] has an entry that is negative or not finite",
-                c[0], c[1]
-            ),
-            fix,
+        let msg = format!(
+            "c = [{}] has an entry that is negative or not finite",
+            list.join(", ")
         );
-    } else if (c[0] + c[1] - 1.0).abs() > 1e-9 {
-        let msg = format!("c1 + c2 = {} + {} = {}, not 1", c[0], c[1], c[0] + c[1]);
-        bad("distribution.c", msg, fix);
+        bad("distribution.c", msg, &fix);
+    } else {
+        let sum: f64 = c.iter().sum();
+        if (sum - 1.0).abs() > 1e-9 {
+            let msg = format!(
+                "{} = {} = {sum}, not 1",
+                weight_names(n, " + "),
+                list.join(" + ")
+            );
+            bad("distribution.c", msg, &fix);
+        }
     }
-    Distribution::Weighted { c: c.to_vec() }
+    Distribution::Weighted { c: c.clone() }
 }

@@ -61,12 +61,14 @@ pub struct Pair {
     pub name: String,
     pub gravity: [f64; 3],
     pub planar: bool,
-    /// Two arms today; the algorithms iterate over this, so N > 2 needs no new code paths there.
+    /// N ≥ 2 arms, in pair.toml order (SPEC.md §5); the per-arm algorithms and emitters iterate
+    /// over this (the object kernels and the pair module are two-arm still: `emit::generate`
+    /// refuses other N).
     pub arms: Vec<Arm>,
     /// Object mass properties in the object CM frame (`com` = 0).
     pub object: Inertia,
     pub distribution: Distribution,
-    /// N1 + N2 joint positions where the chain closes.
+    /// Σ N_i joint positions (arm 1's, then arm 2's, …) where the chain closes.
     pub home: Option<Vec<f64>>,
     /// The pair.toml path.
     pub config_path: PathBuf,

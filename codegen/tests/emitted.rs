@@ -25,7 +25,7 @@ fn bundled_pairs() -> Vec<PathBuf> {
 fn emitted_code_of_every_bundled_pair_matches_its_snapshot() {
     for path in bundled_pairs() {
         let pair = coopdyn_codegen::load_pair(&path).unwrap_or_else(|e| panic!("{e}"));
-        let generated = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair));
+        let generated = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)).unwrap();
         insta::with_settings!({ snapshot_path => "snapshots", prepend_module_to_snapshot => false, omit_expression => true }, {
             insta::assert_snapshot!(format!("emitted_{}", pair.name), generated.source);
         });
@@ -37,10 +37,14 @@ fn generation_is_byte_for_byte_deterministic() {
     for path in bundled_pairs() {
         let a = coopdyn_codegen::load_pair(&path).unwrap();
         let b = coopdyn_codegen::load_pair(&path).unwrap();
-        let first = coopdyn_codegen::emit::generate(std::slice::from_ref(&a)).source;
+        let first = coopdyn_codegen::emit::generate(std::slice::from_ref(&a))
+            .unwrap()
+            .source;
         // A second generation in another thread (fresh graph, fresh hash maps).
         let second = std::thread::spawn(move || {
-            coopdyn_codegen::emit::generate(std::slice::from_ref(&b)).source
+            coopdyn_codegen::emit::generate(std::slice::from_ref(&b))
+                .unwrap()
+                .source
         })
         .join()
         .unwrap();
@@ -56,7 +60,9 @@ fn generation_is_byte_for_byte_deterministic() {
 fn emitted_code_parses_and_has_a_doc_comment_with_an_op_count_on_every_kernel() {
     for path in bundled_pairs() {
         let pair = coopdyn_codegen::load_pair(&path).unwrap();
-        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)).source;
+        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair))
+            .unwrap()
+            .source;
         let file = syn::parse_file(&source).expect("emitted code parses");
         let mut kernels = 0;
         fn walk(items: &[syn::Item], kernels: &mut usize) {

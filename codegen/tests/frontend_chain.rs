@@ -452,3 +452,167 @@ fn overflowing_lumped_masses_are_errors_not_infinities() {
         "absurdly large",
     );
 }
+
+/// The straight pair with arms 3 (base at y = −0.4, turned by +π/2) and, when `four`, 4 (y = +0.4,
+/// turned by −π/2), each holding the object CM at (0, 0, 0.7) with q = 0, weighted equally; `home`
+/// is set to `home`.
+fn straight_n_arms(four: bool, home: &str) -> String {
+    let toml = std::fs::read_to_string(fixtures().join("straight_pair/pair.toml")).unwrap();
+    let arm = |y: f64, yaw: f64| {
+        format!(
+            "[[arm]]\nurdf = \"../straight6.urdf\"\ntip_link = \"tool0\"\n\
+             base_pose = {{ xyz = [0.0, {y:?}, 0.0], rpy = [0.0, 0.0, {yaw:?}] }}\n\
+             grasp = {{ xyz = [0.4, 0.0, 0.0], rpy = [0.0, 0.0, {:?}] }}\n\n",
+            -yaw
+        )
+    };
+    let half = std::f64::consts::FRAC_PI_2;
+    let mut extra = arm(-0.4, half);
+    if four {
+        extra += &arm(0.4, -half);
+    }
+    let c = if four {
+        "c = [0.25, 0.25, 0.25, 0.25]"
+    } else {
+        "c = [0.5, 0.25, 0.25]"
+    };
+    let at = toml.find("[object]").unwrap();
+    let home_line = toml.lines().find(|l| l.starts_with("home = ")).unwrap();
+    format!("{}{extra}{}", &toml[..at], &toml[at..])
+        .replace("c = [0.5, 0.5]", c)
+        .replace(home_line, &format!("home = {home}"))
+}
+
+fn zeros(n: usize) -> String {
+    format!("[{}]", vec!["0.0"; n].join(", "))
+}
+
+#[test]
+fn three_and_four_arm_pairs_load_and_close_at_home() {
+    for (four, n) in [(false, 3), (true, 4)] {
+        let (_d, p) = straight_pair_with(|_| straight_n_arms(four, &zeros(6 * n)));
+        let pair = load_pair(&p).unwrap_or_else(|e| panic!("{n} arms: {e}"));
+        assert_eq!(pair.arms.len(), n);
+        assert_eq!(pair.inputs.len(), 2, "the URDF is read once");
+        assert!(pair.arms.iter().all(|a| a.joints.len() == 6));
+        let errs = coopdyn_codegen::chain::closure_errors(&pair.arms, &vec![0.0; 6 * n]).unwrap();
+        assert_eq!(errs.len(), n - 1);
+        for (dp, dr) in errs {
+            assert!(dp < 1e-15 && dr < 1e-15, "{dp} {dr}");
+        }
+        // Arm 3's first joint turned: the worst error is arm 3's.
+        let mut q = vec![0.0; 6 * n];
+        q[12] = 0.1;
+        let (dp, dr) = coopdyn_codegen::chain::closure_error(&pair.arms, &q);
+        assert!((dp - 2.0 * 0.4 * (0.05f64).sin()).abs() < 1e-15, "{dp}");
+        assert!((dr - 0.1).abs() < 1e-14, "{dr}");
+        assert_eq!(
+            coopdyn_codegen::chain::closure_errors(&pair.arms, &q[1..]),
+            None,
+            "wrong length"
+        );
+        // The dump lists every arm with its share of home.
+        let dump = coopdyn_codegen::emit::describe::model_dump(&pair);
+        assert!(dump.contains(&format!("{n} arms (6 + 6 + 6")), "{dump}");
+        assert!(
+            dump.contains(&format!("arm {n}: base_link -> tool0")),
+            "{dump}"
+        );
+    }
+}
+
+#[test]
+fn a_three_arm_home_that_does_not_close_names_the_arm() {
+    let mut home = vec!["0.0"; 18];
+    home[12] = "0.1";
+    let home = format!("[{}]", home.join(", "));
+    let (_d, p) = straight_pair_with(|_| straight_n_arms(false, &home));
+    let e = err(load_pair(&p));
+    assert_eq!(e.0.len(), 1, "arm 2 closes: {e}");
+    let d = expect(
+        &e,
+        "pair.toml",
+        "key 'home'",
+        "the chain does not close at home through arm 3: the object CM is at",
+        "check arm 3's base_pose and grasp",
+    );
+    assert!(d.message.contains("through arm 1 and at"), "{d}");
+    let dp = 2.0 * 0.4 * (0.05f64).sin();
+    assert!(
+        d.message.contains(&format!("position error {dp:.3e} m")),
+        "{d}"
+    );
+    assert!(d.message.contains("rotation error 1.000e-1 rad"), "{d}");
+    assert!(
+        d.fix.contains("arm 1's, arm 2's then arm 3's joints"),
+        "{d}"
+    );
+    // Arms 2 and 3 both off: one message each.
+    let mut home = vec!["0.0"; 18];
+    home[6] = "0.1";
+    home[12] = "0.1";
+    let home = format!("[{}]", home.join(", "));
+    let (_d, p) = straight_pair_with(|_| straight_n_arms(false, &home));
+    let e = err(load_pair(&p));
+    assert_eq!(e.0.len(), 2, "{e}");
+    expect(
+        &e,
+        "pair.toml",
+        "home",
+        "through arm 2:",
+        "arm 2's base_pose",
+    );
+    expect(
+        &e,
+        "pair.toml",
+        "home",
+        "through arm 3:",
+        "arm 3's base_pose",
+    );
+}
+
+#[test]
+fn home_of_wrong_length_with_three_arms_lists_every_arm() {
+    let text = pair_toml("a.urdf", "home = [0.0, 0.0, 0.0, 0.0, 0.0]")
+        .replace(
+            "[object]",
+            "[[arm]]\nurdf = \"b.urdf\"\ntip_link = \"tool0\"\ngrasp = { xyz = [0.0, 0.0, 0.1] }\n[object]",
+        )
+        .replace("c = [0.5, 0.5]", "c = [0.5, 0.25, 0.25]");
+    let dir = dir_with(&[
+        ("a.urdf", &chain_urdf(6)),
+        ("b.urdf", &chain_urdf(7)),
+        ("pair.toml", &text),
+    ]);
+    let e = err(load_pair(&dir.path().join("pair.toml")));
+    expect(
+        &e,
+        "pair.toml",
+        "key 'home'",
+        "home has 5 entries; N1 + N2 + N3 = 6 + 6 + 7 = 19 are needed (arm 1: 6 joints, arm 2: 6 \
+         joints, arm 3: 7 joints)",
+        "give 19 joint positions, arm 1's 6, arm 2's 6 then arm 3's 7",
+    );
+}
+
+#[test]
+fn generation_refuses_a_three_arm_pair_with_an_error() {
+    let (_d, p) = straight_pair_with(|_| straight_n_arms(false, &zeros(18)));
+    let pair = load_pair(&p).expect("the frontend takes three arms");
+    let e = err(coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)).map(|g| g.ops.len()));
+    expect(
+        &e,
+        "pair.toml",
+        "[[arm]]",
+        "the pair has 3 arms; N-arm object kernels are not emitted yet",
+        "two arms",
+    );
+    let out = tempfile::tempdir().unwrap();
+    let io = coopdyn_codegen::build::write_standalone_crate(&pair, out.path(), "\"0.1\"")
+        .expect_err("refused");
+    assert!(
+        io.to_string()
+            .contains("N-arm object kernels are not emitted yet"),
+        "{io}"
+    );
+}

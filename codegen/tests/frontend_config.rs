@@ -264,7 +264,7 @@ fn name_must_be_lowercase_identifier() {
 }
 
 #[test]
-fn exactly_two_arms() {
+fn at_least_two_arms() {
     let one = valid();
     let cut = one.rfind("[[arm]]").unwrap();
     let end = one.find("[object]").unwrap();
@@ -274,17 +274,123 @@ fn exactly_two_arms() {
         &e,
         FILE,
         "[[arm]] #1",
-        "there are 1 [[arm]] tables, exactly 2 are needed",
-        "exactly two arms",
+        "there is 1 [[arm]] table; at least 2 are needed",
+        "at least two arms",
     );
-    let triple = format!("{}{}{}", &one[..end], &one[cut..end], &one[end..]);
-    let e = err(parse(&triple));
+    // No [[arm]] at all: the schema walk reports the missing key.
+    let none = format!("{}{}", &one[..one.find("[[arm]]").unwrap()], &one[end..]);
+    let e = err(parse(&none));
     expect(
         &e,
         FILE,
-        "[[arm]] #1",
-        "there are 3 [[arm]] tables",
-        "exactly two arms",
+        "top level key 'arm'",
+        "required key is missing",
+        "at least two [[arm]] tables",
+    );
+}
+
+/// `valid()` with `extra` more copies of its second arm and `c` as the weights.
+fn with_arms(extra: usize, c: &str) -> String {
+    let text = valid();
+    let cut = text.rfind("[[arm]]").unwrap();
+    let end = text.find("[object]").unwrap();
+    let arms = text[cut..end].repeat(extra);
+    format!("{}{arms}{}", &text[..end], &text[end..]).replace("c = [0.5, 0.5]", c)
+}
+
+#[test]
+fn three_and_four_arms_parse_with_one_weight_per_arm() {
+    let c = parse(&with_arms(1, "c = [0.5, 0.25, 0.25]")).expect("three arms");
+    assert_eq!(c.arms.len(), 3);
+    assert_eq!(
+        c.distribution,
+        Distribution::Weighted {
+            c: vec![0.5, 0.25, 0.25]
+        }
+    );
+    let c = parse(&with_arms(2, "c = [0.25, 0.25, 0.25, 0.25]")).expect("four arms");
+    assert_eq!(c.arms.len(), 4);
+    assert_eq!(c.arms[3].grasp.xyz, [0.0, 0.0, 0.1]);
+    let c = parse(&with_arms(2, "c = [0.0, 0.0, 0.0, 1.0]")).expect("zero shares");
+    assert_eq!(
+        c.distribution,
+        Distribution::Weighted {
+            c: vec![0.0, 0.0, 0.0, 1.0]
+        }
+    );
+    for kind in ["master_slave", "orthogonal", "no_squeeze"] {
+        let text = with_arms(2, "").replace("kind = \"weighted\"", &format!("kind = \"{kind}\""));
+        assert_eq!(parse(&text).expect(kind).arms.len(), 4);
+    }
+    // An unknown key in the fourth arm is reported there, with the suggestion.
+    let text = with_arms(2, "c = [0.25, 0.25, 0.25, 0.25]");
+    let at = text.rfind("tip_link").unwrap();
+    let text = format!("{}tip_lnik{}", &text[..at], &text[at + "tip_link".len()..]);
+    let e = err(parse(&text));
+    expect(
+        &e,
+        FILE,
+        "[[arm]] #4 key 'tip_lnik'",
+        "unknown key",
+        "did you mean 'tip_link'?",
+    );
+}
+
+#[test]
+fn weights_of_n_arms() {
+    // Wrong length: both numbers.
+    let e = err(parse(&with_arms(2, "c = [0.5, 0.25, 0.25]")));
+    expect(
+        &e,
+        FILE,
+        "[distribution] key 'c'",
+        "c has 3 entries; the pair has 4 arms (one weight per arm)",
+        "c = [c1, c2, c3, c4]",
+    );
+    let e = err(parse(&with_arms(1, "c = [0.5, 0.5]")));
+    expect(
+        &e,
+        FILE,
+        "key 'c'",
+        "c has 2 entries; the pair has 3 arms",
+        "c1 + c2 + c3 = 1",
+    );
+    // The sum, entry by entry.
+    let e = err(parse(&with_arms(1, "c = [0.5, 0.25, 0.5]")));
+    let d = expect(
+        &e,
+        FILE,
+        "[distribution] key 'c'",
+        "c1 + c2 + c3 = 0.5 + 0.25 + 0.5 = 1.25, not 1",
+        "every c_i >= 0",
+    );
+    assert!(
+        d.fix
+            .contains("e.g. c = [0.3333333333333333, 0.3333333333333333, 0.3333333333333333]"),
+        "{d}"
+    );
+    assert!(
+        parse(&with_arms(
+            1,
+            "c = [0.3333333333333333, 0.3333333333333333, 0.3333333333333333]"
+        ))
+        .is_ok()
+    );
+    let e = err(parse(&with_arms(1, "c = [0.5, -0.25, 0.75]")));
+    expect(
+        &e,
+        FILE,
+        "key 'c'",
+        "c = [0.5, -0.25, 0.75] has an entry that is negative or not finite",
+        "every c_i >= 0",
+    );
+    let e = err(parse(&with_arms(1, "")));
+    expect(
+        &e,
+        FILE,
+        "[distribution]",
+        "kind = \"weighted\" needs c",
+        "add c = [c1, c2, c3]",
     );
 }
 
@@ -417,7 +523,7 @@ fn distribution_kinds_and_weights() {
         &e,
         FILE,
         "key 'c'",
-        "c has 1 entries, 2 are needed",
+        "c has 1 entry; the pair has 2 arms (one weight per arm)",
         "c = [c1, c2]",
     );
     let e = err(parse(&with("kind = \"weighted\"\nc = [-0.5, 1.5]")));

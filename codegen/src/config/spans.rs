@@ -191,7 +191,7 @@ pub(crate) fn walk(
         if !table.iter().any(|(key, _)| key.get_ref() == entry.name) {
             let example = match entry.name {
                 "name" => "name = \"my_pair\"",
-                "arm" => "two [[arm]] tables",
+                "arm" => "at least two [[arm]] tables",
                 "urdf" => "urdf = \"arm.urdf\"",
                 "tip_link" => "tip_link = \"tool0\"",
                 "grasp" => "grasp = { xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, 0.0] }",

@@ -8,7 +8,7 @@ fn pose(p: &Pose) -> String {
     format!("xyz {:?} rot {:?}", p.xyz, p.rot)
 }
 
-/// The dump, one block per arm.
+/// The dump, one block per arm (any number of arms), each with its share of `home`.
 pub fn model_dump(pair: &Pair) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -24,6 +24,13 @@ pub fn model_dump(pair: &Pair) -> String {
         pair.object.mass, pair.object.inertia
     );
     let _ = writeln!(s, "distribution: {:?}", pair.distribution);
+    let dofs: Vec<String> = pair
+        .arms
+        .iter()
+        .map(|a| a.joints.len().to_string())
+        .collect();
+    let _ = writeln!(s, "{} arms ({} joints)", pair.arms.len(), dofs.join(" + "));
+    let mut at = 0;
     for (i, arm) in pair.arms.iter().enumerate() {
         let _ = writeln!(
             s,
@@ -54,6 +61,11 @@ pub fn model_dump(pair: &Pair) -> String {
         }
         let _ = writeln!(s, "  tip {}", pose(&arm.tip));
         let _ = writeln!(s, "  grasp {}", pose(&arm.grasp));
+        let n = arm.joints.len();
+        if let Some(h) = pair.home.as_ref().and_then(|h| h.get(at..at + n)) {
+            let _ = writeln!(s, "  home {h:?}");
+        }
+        at += n;
     }
     if let Some(h) = &pair.home {
         let _ = writeln!(s, "home {h:?}");

@@ -10,6 +10,7 @@ pub mod ident;
 pub mod kernel;
 pub mod pair;
 
+use crate::error::Errors;
 use crate::model::Pair;
 use crate::sym::OpCount;
 use quote::quote;
@@ -35,9 +36,34 @@ pub struct Generated {
     pub ops: Vec<(String, usize, &'static str, OpCount)>,
 }
 
+/// The pairs the emitters cannot serve yet: the object kernels (`closed_chain`) and the pair
+/// module (`pair`) are written for two arms, so a pair with N ≠ 2 arms (which the frontend
+/// accepts, SPEC.md §5) is refused here instead of reaching them.
+fn unsupported(pairs: &[Pair]) -> Errors {
+    let mut errs = Errors::default();
+    for pair in pairs.iter().filter(|p| p.arms.len() != 2) {
+        errs.push(
+            &pair.config_path,
+            "[[arm]] tables",
+            format!(
+                "the pair has {} arms; N-arm object kernels are not emitted yet (the closed-chain \
+                 layer is generated for two arms)",
+                pair.arms.len()
+            ),
+            "describe two arms for now",
+        );
+    }
+    errs
+}
+
 /// Emits every pair as a module plus `PAIRS`, the registry of all of them, formatted with
-/// prettyplease. Byte-identical output for identical input.
-pub fn generate(pairs: &[Pair]) -> Generated {
+/// prettyplease. Byte-identical output for identical input. A pair the emitters cannot serve yet
+/// (N ≠ 2 arms) is an error.
+pub fn generate(pairs: &[Pair]) -> Result<Generated, Errors> {
+    let errs = unsupported(pairs);
+    if !errs.is_empty() {
+        return Err(errs);
+    }
     let mut items = proc_macro2::TokenStream::new();
     let mut ops = Vec::new();
     let mut names = Vec::new();
@@ -68,5 +94,5 @@ pub fn generate(pairs: &[Pair]) -> Generated {
         // Unparseable tokens are a generator bug; keep the raw tokens so rustc points at it.
         Err(_) => header + &file.to_string(),
     };
-    Generated { source, ops }
+    Ok(Generated { source, ops })
 }
