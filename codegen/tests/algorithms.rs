@@ -251,3 +251,74 @@ fn jacobian_dot_is_the_time_derivative_of_the_jacobian() {
         assert!(rel(&jd, &fd) < 1e-7, "case {case}");
     }
 }
+
+/// What arms sharing a chain rely on: the base-frame kinematics (`forward_from(.., IDENTITY, ..)`)
+/// followed by the mount step (`algo::mount`), and the dynamics with gravity turned into the base
+/// frame (`rnea::gravity_in_base`), equal the world-frame algorithms, on random chains and random
+/// mounts (oblique rotations, not only the bundled pairs' half turns).
+#[test]
+fn base_frame_kernels_and_the_mount_step_equal_the_world_frame_ones() {
+    use coopdyn_codegen::algo::mount;
+    let mut rng = XorShift64::new(11);
+    let g = [0.3, -1.2, -9.81];
+    for case in 0..100 {
+        let n = 1 + case % 9;
+        let mut arm = random_chain(n, &mut rng);
+        arm.base_pose = random_pose(&mut rng);
+        let _scope = Scope::new();
+        let v = JointVars::new(n);
+        let world = kinematics::forward(&arm, &v);
+        let base = kinematics::forward_from(&arm, &Pose::IDENTITY, &v);
+        let flat = |p: &coopdyn_codegen::sym::V3, r: &coopdyn_codegen::sym::M3| -> Vec<Expr> {
+            p.0.iter().chain(r.0.iter().flatten()).copied().collect()
+        };
+        let (p_w, r_w) = mount::pose(&arm.base_pose, &base.tip_pos, &base.tip_rot);
+        let j_world = jacobian_rows(&jacobian::jacobian(&arm, &world));
+        let j_base = jacobian_rows(&jacobian::jacobian(&arm, &base));
+        let jdot_world = jacobian::jacobian_dot(&j_world, &v);
+        let jdot_base = jacobian::jacobian_dot(&j_base, &v);
+        let a_base = jacobian::jacobian_dot_qd(&arm, &base, &v.qd);
+        let g_base = rnea::gravity_in_base(g, &arm.base_pose);
+        let pairs: [(&str, Vec<Expr>, Vec<Expr>); 5] = [
+            (
+                "tip pose",
+                flat(&world.tip_pos, &world.tip_rot),
+                flat(&p_w, &r_w),
+            ),
+            ("J", j_world, mount::rows(&arm.base_pose, &j_base, n)),
+            (
+                "Jdot",
+                jdot_world,
+                mount::rows(&arm.base_pose, &jdot_base, n),
+            ),
+            (
+                "Jdot qd",
+                jacobian::jacobian_dot_qd(&arm, &world, &v.qd).to_vec(),
+                mount::motion(&arm.base_pose, &a_base).to_vec(),
+            ),
+            (
+                "tau",
+                rnea::inverse_dynamics(&arm, &world, g, &v.qd, &v.qdd),
+                rnea::inverse_dynamics(&arm, &base, g_base, &v.qd, &v.qdd),
+            ),
+        ];
+        for _ in 0..3 {
+            let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| rng.uniform(-5.0, 5.0)).collect();
+            let inputs = |i: Input| match i.slot {
+                SLOT_Q => q[i.index as usize],
+                SLOT_QD => qd[i.index as usize],
+                SLOT_QDD => qdd[i.index as usize],
+                _ => f64::NAN,
+            };
+            for (name, want, got) in &pairs {
+                let e = rel(&evaluate(got, &inputs), &evaluate(want, &inputs));
+                assert!(
+                    e < 1e-13,
+                    "case {case} (n = {n}): {name} relative error {e:e}"
+                );
+            }
+        }
+    }
+}

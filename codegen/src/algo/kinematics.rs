@@ -1,5 +1,6 @@
 //! Forward kinematics of one arm: every joint frame and the tip frame, relative to the parent
-//! (for the body-frame recursions) and to the world (for the Jacobian and the tip pose).
+//! (for the body-frame recursions) and to the world, or to the chain's own base frame (for the
+//! Jacobian and the tip pose).
 
 use super::JointVars;
 use crate::model::{Arm, JointKind, Pose};
@@ -13,11 +14,11 @@ pub struct Frame {
     pub local_rot: M3,
     /// This frame's origin in the parent frame (includes a prismatic displacement).
     pub local_pos: V3,
-    /// World `<-` this frame.
+    /// World (or base, [`forward_from`]) `<-` this frame.
     pub rot: M3,
-    /// Origin in the world frame.
+    /// Origin in the world (base) frame.
     pub pos: V3,
-    /// Unit joint axis in world coordinates.
+    /// Unit joint axis in world (base) coordinates.
     pub axis_world: V3,
 }
 
@@ -26,7 +27,7 @@ pub struct Frame {
 pub struct Kinematics {
     pub base: (M3, V3),
     pub frames: Vec<Frame>,
-    /// World `<-` tip rotation and tip origin.
+    /// World (base) `<-` tip rotation and tip origin.
     pub tip_rot: M3,
     pub tip_pos: V3,
 }
@@ -35,10 +36,18 @@ fn pose(p: &Pose) -> (M3, V3) {
     (M3::from_f64(p.rot), V3::from_f64(p.xyz))
 }
 
-/// Frames of `arm` at the joint variables `v` (SPEC.md §1: joint origin, then the joint's motion;
-/// revolute joints use `v.sin`, `v.cos`, prismatic ones `v.q`).
+/// Frames of `arm` at the joint variables `v` in the world frame (the arm's `base_pose` is the
+/// base; SPEC.md §1: joint origin, then the joint's motion; revolute joints use `v.sin`, `v.cos`,
+/// prismatic ones `v.q`).
 pub fn forward(arm: &Arm, v: &JointVars) -> Kinematics {
-    let base = pose(&arm.base_pose);
+    forward_from(arm, &arm.base_pose, v)
+}
+
+/// As [`forward`], with `base` (frame `<-` base_link) in place of the arm's mount: with
+/// `Pose::IDENTITY` every frame is expressed in the chain's own base frame (`base_link`), which is
+/// what arms with the same chain share (`emit::chain`).
+pub fn forward_from(arm: &Arm, base: &Pose, v: &JointVars) -> Kinematics {
+    let base = pose(base);
     let (mut rot, mut pos) = base;
     let mut frames = Vec::with_capacity(arm.joints.len());
     for (k, joint) in arm.joints.iter().enumerate() {

@@ -6,6 +6,7 @@ pub mod closed_chain;
 pub mod crba;
 pub mod jacobian;
 pub mod kinematics;
+pub mod mount;
 pub mod rnea;
 pub mod spatial;
 

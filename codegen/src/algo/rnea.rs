@@ -4,11 +4,25 @@
 
 use super::kinematics::Kinematics;
 use super::spatial::BodyInertia;
-use crate::model::{Arm, JointKind};
+use crate::model::{Arm, JointKind, Pose};
 use crate::sym::{Expr, V3};
 
-/// `τ(q, q̇, q̈)` for gravity `g` (world frame). Pass literal zeros for `q̇` or `q̈` to get the
-/// specialised kernels (`C` is `q̈ = 0`); the zeros fold away while the formulas are built.
+/// Gravity in an arm's base frame, `g_base = R_mountᵀ g` for the mount `world <- base_link`
+/// (SPEC.md §1): what [`inverse_dynamics`] takes with kinematics in the base frame
+/// (`kinematics::forward_from(arm, &Pose::IDENTITY, ..)`). The same numbers as `kin.base.0ᵀ g`
+/// folded from the world-frame kinematics (the products of the structural zeros are zeros).
+pub fn gravity_in_base(gravity: [f64; 3], mount: &Pose) -> [f64; 3] {
+    let r = &mount.rot;
+    core::array::from_fn(|j| {
+        let g = r[0][j] * gravity[0] + r[1][j] * gravity[1] + r[2][j] * gravity[2];
+        if g == 0.0 { 0.0 } else { g } // no -0.0 in the docs
+    })
+}
+
+/// `τ(q, q̇, q̈)` for gravity `g`, expressed in the frame `kin` is in (world for
+/// `kinematics::forward`, the base frame for `forward_from(arm, &Pose::IDENTITY, ..)` with
+/// [`gravity_in_base`]). Pass literal zeros for `q̇` or `q̈` to get the specialised kernels (`C` is
+/// `q̈ = 0`); the zeros fold away while the formulas are built.
 pub fn inverse_dynamics(
     arm: &Arm,
     kin: &Kinematics,

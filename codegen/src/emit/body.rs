@@ -25,9 +25,12 @@ pub fn literal(x: f64) -> TokenStream {
     }
 }
 
-/// Names the kernel arguments: slot `k` of `sym::Input` is the array `names[k]`.
+/// Names the kernel arguments: slot `k` of `sym::Input` is the array `names[k]`, read as
+/// `name[i]`, or as `name[i / c][i % c]` when `cols[k] = c > 0` (a matrix argument, row-major).
 pub struct Args<'a> {
     pub names: &'a [&'a str],
+    /// Columns of each slot's matrix argument; `0` (or no entry) for a flat array.
+    pub cols: &'a [usize],
 }
 
 impl Args<'_> {
@@ -45,8 +48,20 @@ impl Args<'_> {
                         .copied()
                         .unwrap_or("unknown_input"),
                 );
-                let idx = Literal::usize_unsuffixed(i.index as usize);
-                quote!(#name[#idx])
+                let index = i.index as usize;
+                match self.cols.get(i.slot as usize).copied().unwrap_or(0) {
+                    0 => {
+                        let idx = Literal::usize_unsuffixed(index);
+                        quote!(#name[#idx])
+                    }
+                    c => {
+                        let (r, c) = (
+                            Literal::usize_unsuffixed(index / c),
+                            Literal::usize_unsuffixed(index % c),
+                        );
+                        quote!(#name[#r][#c])
+                    }
+                }
             }
         }
     }

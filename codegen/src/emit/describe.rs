@@ -42,6 +42,11 @@ pub fn model_dump(pair: &Pair) -> String {
             arm.joints.len()
         );
         let _ = writeln!(s, "  base_pose {}", pose(&arm.base_pose));
+        let _ = writeln!(
+            s,
+            "  gravity in the base frame {:?}",
+            crate::algo::rnea::gravity_in_base(pair.gravity, &arm.base_pose)
+        );
         for j in &arm.joints {
             let kind = match j.kind {
                 JointKind::Revolute => "revolute",

@@ -56,6 +56,11 @@ pub fn arm_module(i: usize) -> Ident {
     Ident::new(&format!("arm{}", i + 1), Span::call_site())
 }
 
+/// The module of distinct chain `i` (0-based, in order of first use) of a pair.
+pub fn chain_module(i: usize) -> Ident {
+    Ident::new(&format!("chain{}", i + 1), Span::call_site())
+}
+
 /// Temporary number `k` of a kernel body.
 pub fn temp(k: usize) -> Ident {
     Ident::new(&format!("t{k}"), Span::call_site())

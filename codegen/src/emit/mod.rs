@@ -1,8 +1,11 @@
-//! Emission: one emitter per kernel family (`arm`, `pair`), the straight-line bodies (`body`,
-//! `kernel`), model constants (`data`), naming (`ident`); `generate` formats the whole file.
+//! Emission: one emitter per kernel family (`chain`: the base-frame kernels of each distinct
+//! chain; `arm`: each arm's world-frame kernels on top of them; `closed_chain`: the object;
+//! `pair`), the straight-line bodies (`body`, `kernel`), model constants (`data`), naming
+//! (`ident`); `generate` formats the whole file.
 
 pub mod arm;
 pub mod body;
+pub mod chain;
 pub mod closed_chain;
 pub mod data;
 pub mod describe;

@@ -1,7 +1,7 @@
 //! The module of one pair: the arms' modules, the pair constants and `MODEL`, and the pair's
 //! `PairKernels` implementation.
 
-use super::arm::arm_module_code;
+use super::arm::arms_code;
 use super::data::pair_model;
 use super::ident::{arm_module, snake};
 use crate::model::Pair;
@@ -17,13 +17,8 @@ pub struct PairCode {
 
 /// `pub mod <name> { .. }` for `pair`; `input_hash` is stamped into its doc.
 pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
-    let mut arms = TokenStream::new();
-    let mut ops = Vec::new();
-    for i in 0..pair.arms.len() {
-        let code = arm_module_code(pair, i);
-        arms.extend(code.module);
-        ops.extend(code.ops.into_iter().map(|(k, o)| (i, k, o)));
-    }
+    let code = arms_code(pair);
+    let (arms, mut ops) = (code.module, code.ops);
     let object = super::closed_chain::object_code(pair);
     let (object_module, object_methods) = (object.module, object.pair_consts_methods);
     ops.extend(object.ops.into_iter().map(|(k, o)| (usize::MAX, k, o)));
