@@ -66,7 +66,6 @@ fn const_models_are_the_reference_fixtures() {
         };
         for ((name, r), c) in refs.iter().zip(consts.iter()) {
             assert_eq!(c, *r, "{name}, kind {kind}");
-            // The arms' kernels carry the same chains as the pair's arms.
         }
     }
     // Every arm type's MODEL is the pair's arm.
@@ -122,12 +121,7 @@ fn inertia_code(b: &Inertia) -> String {
 
 fn arm_code(prefix: &str, i: usize, a: &ArmModel, out: &mut String) -> String {
     let jname = format!("{prefix}_J{}", i + 1);
-    writeln!(
-        out,
-        "const {jname}: [JointModel; {}] = [",
-        a.joints.len()
-    )
-    .unwrap();
+    writeln!(out, "const {jname}: [JointModel; {}] = [", a.joints.len()).unwrap();
     for j in a.joints {
         assert!(j.limits.is_none() && j.effort.is_none() && j.velocity.is_none());
         writeln!(

@@ -1,17 +1,23 @@
 //! Unit tests of the simulator's parts on the fixture pairs: the run-time object mismatch equals a
 //! model generated with the scaled object, the references' derivatives match finite differences,
-//! the projection restores the closure, the noise is standard normal.
+//! the projection restores the closure, the noise is standard normal; with three arms, steps of
+//! the simulator under a `track_tick` controller keep the closure.
 mod closed_chain_support;
 
 use closed_chain_support::fixtures::*;
+use closed_chain_support::n_arms::{G3p, G3s};
 use closed_chain_support::pairs::*;
 use coopdyn_runtime::closed_chain::linalg::log_so3;
-use coopdyn_runtime::closed_chain::{ClosedChain, Config, Matrices, Member, Pair};
-use coopdyn_tools::checks::ChainChecks;
+use coopdyn_runtime::closed_chain::{
+    ClosedChain, Config, Flat, Gains, Matrices, Member, Pair, TrackingState,
+};
 use coopdyn_runtime::model::{Inertia, PairModel};
-use coopdyn_tools::reference::{SampleOptions, XorShift64};
-use coopdyn_tools::sim::trajectory::{LoadCycle, Move, Path, min_jerk};
-use coopdyn_tools::sim::{Noise, PlantParams, ProjectionOptions, project_closure};
+use coopdyn_tools::checks::ChainChecks;
+use coopdyn_tools::reference::{self, SampleOptions, XorShift64};
+use coopdyn_tools::sim::trajectory::{LoadCycle, MAX_MOVES, Move, Path, min_jerk};
+use coopdyn_tools::sim::{
+    Noise, PlantParams, ProjectionOptions, SimConfig, Simulator, project_closure,
+};
 use nalgebra::SVector;
 
 const MF: f64 = 1.1;
@@ -200,4 +206,132 @@ fn noise_is_standard_normal() {
     assert!((var - 1.0).abs() < 5.0 * (2.0 / k as f64).sqrt(), "{var}");
     let mut m = Noise::new(3);
     assert_eq!(m.gaussian(), xs[0]);
+}
+
+/// Steps of `Simulator<P, M, 3>` (1 kHz, zero-order hold, projection after every step) from a
+/// closure-consistent state, a `track_tick` controller following a small lift-and-turn of the
+/// object: after every step the closure holds to < 1e-9 (the layer's closure errors and the
+/// reference's residual), the controller never reports anything. Returns the worst
+/// `[integration drift before the projection, closure after it]`.
+fn three_arm_simulation<P: Pair<M, 3>, const M: usize>(
+    seed: u64,
+    steps: usize,
+    projection: bool,
+) -> [f64; 2] {
+    type Cc<P, const M: usize> = ClosedChain<P, M, 3>;
+    let name = P::MODEL.name;
+    let planar = P::MODEL.planar;
+    let cfg = Config::DEFAULT;
+    let mut rng = XorShift64::new(seed);
+    let opts = SampleOptions {
+        twist_scale: 0.2,
+        null_scale: 0.2,
+        ..SampleOptions::default()
+    };
+    let (q, qd) = Cc::<P, M>::random_state(&mut rng, &opts).expect("closed state");
+    let s = Cc::<P, M>::state(&q, &qd, &cfg);
+    let mut moves = [Move::NONE; MAX_MOVES];
+    moves[0] = Move {
+        t0: 0.05,
+        duration: 0.2,
+        dp: if planar {
+            [0.02, 0.03, 0.0]
+        } else {
+            [0.01, -0.02, 0.03]
+        },
+        axis: if planar {
+            [0.0, 0.0, 1.0]
+        } else {
+            [0.3, -0.2, 1.0]
+        },
+        angle: 0.05,
+    };
+    let path = Path::Moves {
+        p0: [s.p_o[0], s.p_o[1], s.p_o[2]],
+        r0: core::array::from_fn(|i| core::array::from_fn(|j| s.rot_o[(i, j)])),
+        moves,
+        count: 1,
+    };
+    let gains = Gains {
+        kp: SVector::from_element(64.0),
+        kd: SVector::from_element(16.0),
+        k_null: 10.0,
+        ki_eps: SVector::zeros(),
+        eps_integral_limit: 0.0,
+    };
+    let sim_cfg = SimConfig {
+        projection: projection.then(ProjectionOptions::default),
+        ..SimConfig::default()
+    };
+    let dt = sim_cfg.dt;
+    let eps_d = P::Eps::ZERO;
+    let mut tracking = TrackingState::default();
+    let mut controller = |t: f64, q: &P::Joints, qd: &P::Joints, _: bool, tau: &mut P::Joints| {
+        let r = path.reference::<M>(t);
+        Cc::<P, M>::track_tick(
+            q,
+            qd,
+            &r,
+            &eps_d,
+            None,
+            &gains,
+            dt,
+            &mut tracking,
+            &cfg,
+            tau,
+        )
+    };
+    let mut sim = Simulator::<P, M, 3>::new(q, qd, sim_cfg, PlantParams::nominal());
+    let mut worst = [0.0f64; 2];
+    for _ in 0..steps {
+        let rep = sim.step(&mut controller);
+        assert!(
+            rep.control_status.is_ok() && rep.plant_status.is_ok(),
+            "{name} t = {}: control {}, plant {}",
+            rep.t,
+            rep.control_status,
+            rep.plant_status
+        );
+        let p = rep.projection;
+        assert!(
+            !projection || (p.converged && !p.failed),
+            "{name} t = {}: {p:?}",
+            rep.t
+        );
+        let c = Cc::<P, M>::state(&sim.q, &sim.qd, &cfg).tick.closure;
+        let residual = reference::closure_residual(&P::MODEL, sim.q.as_flat()).unwrap();
+        let after = c.position.max(c.rotation).max(c.velocity).max(residual);
+        assert!(
+            after < 1e-9,
+            "{name} t = {}: {c:?}, reference {residual:e}",
+            rep.t
+        );
+        worst = [
+            worst[0].max(p.position_before).max(p.velocity_before),
+            worst[1].max(after),
+        ];
+    }
+    // The controller tracked: the object is near the end of the move (the initial twist error of
+    // up to 0.2 decays as t e^{−8t} with these gains: ≈ 2e-3 after 0.5 s).
+    let s = Cc::<P, M>::state(&sim.q, &sim.qd, &cfg);
+    let e = Cc::<P, M>::pose_error(&s, &path.reference::<M>(sim.t));
+    assert!(e.amax() < 5e-3, "{name}: pose error {e:?}");
+    worst
+}
+
+#[test]
+fn three_arm_simulation_keeps_the_closure() {
+    let spatial = three_arm_simulation::<G3s<4>, 6>(41, 500, true);
+    let planar = three_arm_simulation::<G3p<2>, 3>(42, 500, true);
+    // The projection removes the integration drift (to rounding).
+    assert!(spatial[1] < spatial[0] && planar[1] < planar[0]);
+    // Without it the closure holds as well over these steps: the forward dynamics of the three
+    // arms keep A q̈ + Ȧ q̇ = 0, only RK4's truncation and rounding drift.
+    let spatial_free = three_arm_simulation::<G3s<4>, 6>(41, 500, false);
+    let planar_free = three_arm_simulation::<G3p<2>, 3>(42, 500, false);
+    eprintln!(
+        "three arms, 500 steps: worst [drift in a step, closure after the step]: with projection \
+         spatial {spatial:?}, planar {planar:?}; without spatial {spatial_free:?}, planar \
+         {planar_free:?}"
+    );
 }
