@@ -37,12 +37,10 @@ fn generation_is_byte_for_byte_deterministic() {
     for path in bundled_pairs() {
         let a = coopdyn_codegen::load_pair(&path).unwrap();
         let b = coopdyn_codegen::load_pair(&path).unwrap();
-        let first = coopdyn_codegen::emit::generate(std::slice::from_ref(&a))
-            .source;
+        let first = coopdyn_codegen::emit::generate(std::slice::from_ref(&a)).source;
         // A second generation in another thread (fresh graph, fresh hash maps).
         let second = std::thread::spawn(move || {
-            coopdyn_codegen::emit::generate(std::slice::from_ref(&b))
-                .source
+            coopdyn_codegen::emit::generate(std::slice::from_ref(&b)).source
         })
         .join()
         .unwrap();
@@ -58,8 +56,7 @@ fn generation_is_byte_for_byte_deterministic() {
 fn emitted_code_parses_and_has_a_doc_comment_with_an_op_count_on_every_kernel() {
     for path in bundled_pairs() {
         let pair = coopdyn_codegen::load_pair(&path).unwrap();
-        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair))
-            .source;
+        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)).source;
         let file = syn::parse_file(&source).expect("emitted code parses");
         let mut kernels = 0;
         fn walk(items: &[syn::Item], kernels: &mut usize) {
@@ -150,8 +147,7 @@ fn identical_chains_share_one_module() {
         let Some((_, chains)) = want.iter().find(|(n, _)| *n == pair.name) else {
             continue;
         };
-        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair))
-            .source;
+        let source = coopdyn_codegen::emit::generate(std::slice::from_ref(&pair)).source;
         let (modules, users) = chains_and_users(&source, &pair.name);
         let distinct = chains
             .iter()
@@ -171,8 +167,7 @@ fn identical_chains_share_one_module() {
         if distinct == 1 {
             let mut swapped = pair.clone();
             swapped.arms.reverse();
-            let other = coopdyn_codegen::emit::generate(std::slice::from_ref(&swapped))
-                .source;
+            let other = coopdyn_codegen::emit::generate(std::slice::from_ref(&swapped)).source;
             let chain = |s: &str| {
                 let start = s.find("pub mod chain1 {").unwrap();
                 let end = s[start..].find("pub mod arm1 {").unwrap();
@@ -194,8 +189,7 @@ fn a_mount_that_turns_gravity_makes_a_distinct_chain() {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/straight_pair/pair.toml");
     let pair = coopdyn_codegen::load_pair(&path).unwrap();
     let source = |p: &coopdyn_codegen::model::Pair| {
-        coopdyn_codegen::emit::generate(std::slice::from_ref(p))
-            .source
+        coopdyn_codegen::emit::generate(std::slice::from_ref(p)).source
     };
     // A yaw (arm 2 of the fixture: π about z) keeps g_base = g: one chain.
     let (modules, _) = chains_and_users(&source(&pair), &pair.name);

@@ -6,6 +6,7 @@
 pub mod arms;
 pub mod fixtures;
 pub mod n_arm_checks;
+#[rustfmt::skip]
 pub mod n_arm_models;
 pub mod n_arms;
 pub mod pairs;
