@@ -275,7 +275,10 @@ mod tests {
         let mut seen = Status::OK;
         for i in 0..MAX_FLAGGED_ARMS {
             let (s, ill) = (Status::arm_singular(i), Status::arm_ill_conditioned(i));
-            assert!(!seen.intersects(s) && !seen.intersects(ill), "arm {i} shares a bit");
+            assert!(
+                !seen.intersects(s) && !seen.intersects(ill),
+                "arm {i} shares a bit"
+            );
             assert_eq!(names(s), [SINGULAR_NAMES[i]]);
             assert_eq!(names(ill), [ILL_NAMES[i]]);
             assert!(s.any_arm_singular() && !s.any_arm_ill_conditioned());
