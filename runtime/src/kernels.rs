@@ -91,6 +91,6 @@ pub trait PairKernels: Sync {
     fn name(&self) -> &'static str {
         self.model().name
     }
-    /// Arm `i` (0 or 1).
+    /// Arm `i` (0-based, pair.toml order; `None` beyond the last).
     fn arm(&self, i: usize) -> Option<&'static dyn ArmKernels>;
 }

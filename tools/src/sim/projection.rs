@@ -1,8 +1,8 @@
 //! Constraint stabilisation by projection: after each integration step, the joints of every arm
 //! k ≥ 2 are moved back onto the closure (Newton on arm k's tip pose towards where arm 1's object
 //! pose puts it, like the reference `solve_closure`, but fixed-size and allocation-free), then arm
-//! k's joint velocities are corrected so that its tip twist is the one the object twist (from arm
-//! 1) imposes: `J_k q̇_k = L_kᵀ ẋ_c` (SPEC.md §3, velocity transport). Arm 1 is left untouched.
+//! k's joint velocities are corrected so that its tip twist is the one the object twist (from
+//! arm 1) imposes: `J_k q̇_k = L_kᵀ ẋ_c` (SPEC.md §3, velocity transport). Arm 1 is left untouched.
 //! For a redundant arm both corrections are the minimum-norm ones (`J_kᵀ(J_kJ_kᵀ)⁻¹`), which leave
 //! its null-space motion alone.
 
