@@ -54,7 +54,7 @@ for pair in $("$bin" pairs | cut -f1); do
   [ -f "$toml" ] || continue
   urdfs=($(sed -n 's/^urdf *= *"\(.*\)".*/\1/p' "$toml"))
   tips=($(sed -n 's/^tip_link *= *"\(.*\)".*/\1/p' "$toml"))
-  for k in 0 1; do
+  for k in $(seq 0 $((${#urdfs[@]} - 1))); do
     [ -n "${urdfs[$k]:-}" ] && [ -n "${tips[$k]:-}" ] || continue
     if "$pink" "robots/$pair/${urdfs[$k]}" "${tips[$k]}" > "$tmp/$pair.arm$((k + 1)).txt"; then
       pins+=(--pinocchio "$pair.arm$((k + 1))=$tmp/$pair.arm$((k + 1)).txt")
