@@ -8,19 +8,20 @@
 //! smoke test (`cargo bench --features all-pairs --bench kernels -- --test`).
 //!
 //! Groups are `<pair>/<arm>/<kernel>` and `<pair>/<tick>`, each with `generated` and `reference`.
-//! Arm 2 is benched only when its joint count differs from arm 1's.
+//! An arm is benched only when its joint count differs from every earlier arm's (arm 2 of a
+//! two-arm pair only when it differs from arm 1's).
 
 mod support;
 
 use coopdyn_runtime::arm::Arm;
-use coopdyn_runtime::closed_chain::dynamic::timing::{PartScratch, TimedPart, call_tick_part};
-use coopdyn_runtime::closed_chain::dynamic::{TickInputs, closed_state_ring, tick_inputs};
-use coopdyn_runtime::closed_chain::{ClosedChain, PairConsts};
+use coopdyn_runtime::closed_chain::flat::segment;
+use coopdyn_runtime::closed_chain::{ArmAt, ArmSet, Flat, KernelVisitor, Pair};
+use coopdyn_tools::registry::timing::{PartScratch, call_tick_part};
+use coopdyn_tools::registry::{TickInputs, TimedPart, closed_state_ring, tick_inputs};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use std::marker::PhantomData;
 use std::time::Duration;
-use support::RefArm;
+use support::{RefArm, RefArms, RefPair};
 
 /// States in the input ring.
 const RING: usize = 256;
@@ -82,28 +83,13 @@ fn arm_benches<G: Arm<N>, R: Arm<N>, const N: usize, S>(
     ));
 }
 
-/// The tick forms of closed chain `C` on the ring.
-fn tick_benches<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
+/// The tick forms of pair `P` on the ring.
+fn tick_benches<P: Pair<M, NA>, const M: usize, const NA: usize>(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     label: &str,
     form: &str,
-    ring: &[TickInputs<N1, N2, N12, M, NR, K1, K2>],
-) where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
-{
+    ring: &[TickInputs<P, M, NA>],
+) {
     let part = match form {
         "track_tick" => TimedPart::TrackTick,
         "tick" => TimedPart::Tick,
@@ -112,64 +98,83 @@ fn tick_benches<
     let mut scratch = PartScratch::default();
     g.bench_function(label, |b| {
         cycle(b, ring, |s| {
-            call_tick_part::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(part, s, &mut scratch)
+            call_tick_part::<P, M, NA>(part, s, &mut scratch)
         })
     });
 }
 
-/// Every bench of one pair; the sizes come from the pair's `ClosedChain` alias.
-fn bench_pair<
-    P,
-    A1,
-    A2,
-    const N1: usize,
-    const N2: usize,
-    const N12: usize,
-    const M: usize,
-    const NR: usize,
-    const K1: usize,
-    const K2: usize,
->(
-    c: &mut Criterion,
-    name: &str,
-    _chain: PhantomData<ClosedChain<P, A1, A2, N1, N2, N12, M, NR, K1, K2>>,
-) where
-    P: PairConsts,
-    A1: Arm<N1>,
-    A2: Arm<N2>,
+/// [`arm_benches`] for every arm of pair `P` whose joint count no earlier arm has, generated vs
+/// its [`RefArm`], on the arm's joints of the ring.
+struct ArmBenches<'a, 'c, P: Pair<M, NA>, const M: usize, const NA: usize> {
+    c: &'c mut Criterion,
+    name: &'a str,
+    ring: &'a [TickInputs<P, M, NA>],
+    seen: Vec<usize>,
+}
+
+impl<P: Pair<M, NA>, const M: usize, const NA: usize> KernelVisitor<M>
+    for ArmBenches<'_, '_, P, M, NA>
+{
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt) {
+        if self.seen.contains(&N) {
+            return;
+        }
+        self.seen.push(N);
+        let ring: Vec<([f64; N], [f64; N], [f64; N])> = self
+            .ring
+            .iter()
+            .map(|s| {
+                (
+                    segment::<N>(s.q.as_flat(), at.joints),
+                    segment::<N>(s.qd.as_flat(), at.joints),
+                    segment::<N>(s.qdd.as_flat(), at.joints),
+                )
+            })
+            .collect();
+        arm_benches::<A, RefArm<P, A, M, NA>, N, _>(
+            self.c,
+            &format!("{}/arm{}", self.name, at.index + 1),
+            &ring,
+            |(q, qd, qdd)| (q, qd, qdd),
+        );
+    }
+}
+
+/// Every bench of pair `P`: its arms' kernels and its tick forms, generated and on the reference
+/// arms ([`RefPair`]).
+fn bench_pair<P: Pair<M, NA>, const M: usize, const NA: usize>(c: &mut Criterion, name: &str)
+where
+    P::Arms: RefArms<P, M, NA>,
 {
     let states = closed_state_ring(P::MODEL_REF, RING, SEED).expect("closure-consistent states");
-    let ring =
-        tick_inputs::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(&states).expect("non-fatal ticks");
-    arm_benches::<A1, RefArm<P, 0>, N1, _>(c, &format!("{name}/arm1"), &ring, |s| {
-        (&s.q1, &s.qd1, &s.qdd1)
+    let ring = tick_inputs::<P, M, NA>(&states).expect("non-fatal ticks");
+    // The same inputs (up to the rounding of the reference kernels in the derived fields).
+    let ref_ring = tick_inputs::<RefPair<P, M, NA>, M, NA>(&states).expect("non-fatal ticks");
+    <P::Arms as ArmSet<M, NA>>::for_each_kernel(&mut ArmBenches {
+        c,
+        name,
+        ring: &ring,
+        seen: Vec::new(),
     });
-    if N2 != N1 {
-        arm_benches::<A2, RefArm<P, 1>, N2, _>(c, &format!("{name}/arm2"), &ring, |s| {
-            (&s.q2, &s.qd2, &s.qdd2)
-        });
-    }
     for form in ["track_tick", "tick", "paper_tick"] {
         let mut g = c.benchmark_group(format!("{name}/{form}"));
-        tick_benches::<P, A1, A2, N1, N2, N12, M, NR, K1, K2>(&mut g, "generated", form, &ring);
-        tick_benches::<P, RefArm<P, 0>, RefArm<P, 1>, N1, N2, N12, M, NR, K1, K2>(
-            &mut g,
-            "reference",
-            form,
-            &ring,
-        );
+        tick_benches::<P, M, NA>(&mut g, "generated", form, &ring);
+        tick_benches::<RefPair<P, M, NA>, M, NA>(&mut g, "reference", form, &ref_ring);
         g.finish();
     }
 }
 
+/// The bench of every bundled pair compiled in (a newly bundled pair: one line).
 macro_rules! pair {
     ($c:expr, $feature:literal, $pair:ident) => {
         #[cfg(feature = $feature)]
-        bench_pair(
-            $c,
-            stringify!($pair),
-            PhantomData::<coopdyn_generated::$pair::ClosedChain>,
-        );
+        {
+            use coopdyn_generated::$pair as g;
+            bench_pair::<g::Kernels, { if g::MODEL.planar { 3 } else { 6 } }, { g::DOFS.len() }>(
+                $c,
+                stringify!($pair),
+            );
+        }
     };
 }
 
@@ -179,6 +184,8 @@ fn benches(c: &mut Criterion) {
     pair!(c, "pair-dual_panda", dual_panda);
     pair!(c, "pair-ur5_panda", ur5_panda);
     pair!(c, "pair-planar_pair", planar_pair);
+    pair!(c, "pair-tri_ur5", tri_ur5);
+    pair!(c, "pair-quad_mixed", quad_mixed);
 }
 
 criterion_group! {

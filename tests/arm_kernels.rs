@@ -16,11 +16,12 @@ const TOL: f64 = 1e-10;
 fn arms() -> Vec<(String, usize, &'static dyn ArmKernels, [f64; 3])> {
     let mut v = Vec::new();
     for p in coopdyn_generated::PAIRS {
+        let k = p.kernels();
         for i in 0..p.model().arms.len() {
             v.push((
-                p.name().to_string(),
+                k.name().to_string(),
                 i,
-                p.arm(i).expect("arm"),
+                k.arm(i).expect("arm"),
                 p.model().gravity,
             ));
         }

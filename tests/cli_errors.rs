@@ -56,13 +56,16 @@ fn fails_cleanly(args: &[&str], stdin: &[u8], want: &str) -> String {
     lines[0].to_string()
 }
 
+/// The first compiled-in pair: its name, `n = Σ N_i` joints, `k = M(N − 1)` entries of `ε` (so
+/// `ν` has `n − k`) and its home pose.
 fn pair() -> (&'static str, usize, usize, Vec<f64>) {
     let p = coopdyn_generated::PAIRS[0];
     let m = p.model();
-    let n = m.arms[0].dof() + m.arms[1].dof();
-    let k = if m.planar { 3 } else { 6 };
+    let n: usize = p.dofs().iter().sum();
+    assert_eq!(n, m.arms.iter().map(|a| a.dof()).sum::<usize>());
+    let k = p.task_dim() * (m.arms.len() - 1);
     let q = m.home.map(|h| h.to_vec()).unwrap_or_else(|| vec![0.0; n]);
-    (p.name(), n, k, q)
+    (m.name, n, k, q)
 }
 
 fn list(v: &[f64]) -> String {
@@ -386,7 +389,8 @@ fn simulate_bad_arguments() {
     }
     // The checks come before the output folder is created.
     assert!(!dir.exists());
-    fails_cleanly(
+    // Every compiled-in pair can be simulated: an unknown one is reported with the list.
+    let line = fails_cleanly(
         &[
             "simulate",
             "--pair",
@@ -397,8 +401,11 @@ fn simulate_bad_arguments() {
             out,
         ],
         b"",
-        "no simulator for pair 'nope'",
+        "unknown pair 'nope' (compiled-in pairs: ",
     );
+    for p in coopdyn_generated::PAIRS {
+        assert!(line.contains(p.model().name), "{line}");
+    }
     fails_cleanly(
         &[
             "simulate",

@@ -32,8 +32,9 @@ fn arm_kernels_do_not_allocate() {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut calls = 0;
     for pair in pairs {
-        for i in 0..2 {
-            let Some(arm) = pair.arm(i) else { continue };
+        let kernels = pair.kernels();
+        for i in 0..pair.model().arms.len() {
+            let arm = kernels.arm(i).expect("every arm of the model has kernels");
             let n = arm.dof();
             for k in 0..100 {
                 q[k % n] += 0.01;

@@ -1,23 +1,24 @@
-//! The emitted object kernels (`PairConsts::object_kinematics`, `object_wrenches`) of every
+//! The emitted object kernels (`Pair::object_kinematics`, `object_wrenches`) of every
 //! compiled-in pair against the runtime's dense generic formulas, on 2000 *arbitrary* tip states
-//! each (random tip rotations, positions and twists, not closure-consistent): on consistent
-//! states with the bundled symmetric grasps `r_1 + r_2 = 0`, which would hide errors in the
-//! orthogonal kind's `(LLᵀ)⁻¹` off that line. Plus two identities that need neither
+//! each (random tip rotations, positions and twists of every arm, not closure-consistent): on
+//! consistent states with the bundled symmetric grasps `r_1 + r_2 = 0`, which would hide errors in
+//! the orthogonal kind's `(LLᵀ)⁻¹` off that line. Plus two identities that need neither
 //! implementation: the contact wrenches balance the object, `Σ L_i f_ci = Y = Λẍ + [−m g; ω × K_c ω]`
 //! for any internal wrench `ε` (`LΦ = I`, `LΨ = 0`), and twists transported from one object twist,
-//! `t_i = L_iᵀ ẋ`, give `ν_obj = ẋ` and `A q̇ = 0` for any grasp vectors.
+//! `t_i = L_iᵀ ẋ`, give `ν_obj = ẋ` and `A q̇ = 0` (every block) for any grasp vectors.
 //!
 //! Run with `cargo test --release --features all-pairs --test object_kernels`.
 
+#[macro_use]
 mod support;
 
 use coopdyn_runtime::closed_chain::linalg::task_index;
 use coopdyn_runtime::closed_chain::object::{generic_object_kinematics, generic_object_wrenches};
-use coopdyn_runtime::closed_chain::{PairConsts, TipStates};
+use coopdyn_runtime::closed_chain::{ObjectKinematics, ObjectWrenches, Pair, TipState, TipStates};
 use coopdyn_tools::reference::closure::XorShift64;
 use coopdyn_tools::reference::util::axis_angle;
 use nalgebra::{Matrix3, SVector, Vector3};
-use support::rel_err;
+use support::{rel_err, task_dim};
 
 const STATES: usize = 2000;
 /// Emitted (simplified, reassociated) and generic (dense nalgebra) forms of the same formulas.
@@ -70,20 +71,34 @@ fn lt_times<const M: usize>(r: &[f64; 3], x: &SVector<f64, M>) -> SVector<f64, M
     SVector::from_fn(|i, _| full[task_index::<M>(i)])
 }
 
-fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
+/// Tip states of every arm (no `J̇ q̇`: the object kinematics do not read it).
+fn tip_states<const M: usize, const NA: usize>(
+    p: &[[f64; 3]; NA],
+    rot: &[[[f64; 3]; 3]; NA],
+    twist: &[SVector<f64, M>; NA],
+) -> [TipState<M>; NA] {
+    core::array::from_fn(|i| TipState {
+        p: p[i],
+        rot: rot[i],
+        twist: twist[i],
+        jdqd: SVector::zeros(),
+    })
+}
+
+fn check<P: Pair<M, NA>, const M: usize, const NA: usize>(label: &str, seed: u64) {
     let model = &P::MODEL;
     let mut rng = XorShift64::new(seed);
     let (mut worst_kin, mut worst_wr, mut worst_balance, mut worst_transport) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for _ in 0..STATES {
-        let mut rot = [random_rotation(&mut rng), random_rotation(&mut rng)];
+        let mut rot: [Matrix3<f64>; NA] = core::array::from_fn(|_| random_rotation(&mut rng));
         if model.planar {
             // Planar tips turn about z only.
-            let a = [rng.uniform(-3.1, 3.1), rng.uniform(-3.1, 3.1)];
+            let a: [f64; NA] = core::array::from_fn(|_| rng.uniform(-3.1, 3.1));
             rot = a.map(|a| axis_angle(&Vector3::z(), a));
         }
-        let rot_rows = [rows(&rot[0]), rows(&rot[1])];
-        let p: [[f64; 3]; 2] = core::array::from_fn(|_| {
+        let rot_rows = rot.map(|r| rows(&r));
+        let p: [[f64; 3]; NA] = core::array::from_fn(|_| {
             core::array::from_fn(|k| {
                 if model.planar && k == 2 {
                     0.0
@@ -92,32 +107,30 @@ fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
                 }
             })
         });
-        let twist: [SVector<f64, M>; 2] = [random_task(&mut rng, 1.0), random_task(&mut rng, 1.0)];
-        let tips = TipStates {
-            p: [&p[0], &p[1]],
-            rot: [&rot_rows[0], &rot_rows[1]],
-            twist: [&twist[0], &twist[1]],
-        };
-        let k = P::object_kinematics::<M>(&tips);
-        let kg = generic_object_kinematics::<P, M>(&tips);
-        let flat_k = |o: &coopdyn_runtime::closed_chain::ObjectKinematics<M>| -> Vec<f64> {
+        let twist: [SVector<f64, M>; NA] = core::array::from_fn(|_| random_task(&mut rng, 1.0));
+        let tip = tip_states(&p, &rot_rows, &twist);
+        let tips: TipStates<'_, M, NA> = core::array::from_fn(|i| &tip[i]);
+        let k = P::object_kinematics(&tips);
+        let kg = generic_object_kinematics::<P, M, NA>(&tips);
+        let flat_k = |o: &ObjectKinematics<M, NA>| -> Vec<f64> {
             let mut v: Vec<f64> = o.r.iter().flatten().copied().collect();
             v.extend(o.p_o);
             v.extend(o.rot_o.iter().flatten());
             v.extend(o.nu_obj.iter());
-            v.extend(o.a_qd.iter());
-            v.extend(o.closure_dp);
-            v.extend(o.closure_rot);
+            v.extend(o.a_qd.iter().flatten());
+            v.extend(o.closure_dp.iter().flatten());
+            v.extend(o.closure_rot.iter().flatten());
             v
         };
         worst_kin = worst_kin.max(rel_err(&flat_k(&k), &flat_k(&kg)));
 
         let xdd: SVector<f64, M> = random_task(&mut rng, 3.0);
-        let eps: SVector<f64, M> = random_task(&mut rng, 5.0);
-        let jdqd: [SVector<f64, M>; 2] = [random_task(&mut rng, 2.0), random_task(&mut rng, 2.0)];
-        let w = P::object_wrenches::<M>(&k, &xdd, &eps, [&jdqd[0], &jdqd[1]]);
-        let wg = generic_object_wrenches::<P, M>(&k, &xdd, &eps, [&jdqd[0], &jdqd[1]]);
-        let flat_w = |o: &coopdyn_runtime::closed_chain::ObjectWrenches<M>| -> Vec<f64> {
+        let eps: Vec<f64> = (0..M * (NA - 1)).map(|_| rng.uniform(-5.0, 5.0)).collect();
+        let jdqd: [SVector<f64, M>; NA] = core::array::from_fn(|_| random_task(&mut rng, 2.0));
+        let jdqd_refs: [&SVector<f64, M>; NA] = core::array::from_fn(|i| &jdqd[i]);
+        let w = P::object_wrenches(&k, &xdd, &eps, jdqd_refs);
+        let wg = generic_object_wrenches::<P, M, NA>(&k, &xdd, &eps, jdqd_refs);
+        let flat_w = |o: &ObjectWrenches<M, NA>| -> Vec<f64> {
             o.acc
                 .iter()
                 .chain(o.f.iter())
@@ -127,10 +140,7 @@ fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
         worst_wr = worst_wr.max(rel_err(&flat_w(&w), &flat_w(&wg)));
 
         // Σ L_i f_ci = Y, with Y from the object's Newton–Euler equations.
-        let (l1, l2) = (
-            l_times::<M>(&k.r[0], &w.f[0]),
-            l_times::<M>(&k.r[1], &w.f[1]),
-        );
+        let l: [[f64; 6]; NA] = core::array::from_fn(|i| l_times::<M>(&k.r[i], &w.f[i]));
         let mut x6 = [0.0; 6];
         let mut nu6 = [0.0; 6];
         for i in 0..M {
@@ -152,22 +162,21 @@ fn check<P: PairConsts, const M: usize>(label: &str, seed: u64) {
             ang[2],
         ];
         let sum: Vec<f64> = (0..M)
-            .map(|i| l1[task_index::<M>(i)] + l2[task_index::<M>(i)])
+            .map(|i| l.iter().map(|li| li[task_index::<M>(i)]).sum())
             .collect();
         let y_task: Vec<f64> = (0..M).map(|i| y[task_index::<M>(i)]).collect();
         worst_balance = worst_balance.max(rel_err(&sum, &y_task));
 
         // Twists transported from one object twist: ν_obj recovers it, the closure rate is zero.
         let xd: SVector<f64, M> = random_task(&mut rng, 1.0);
-        let moved = [lt_times::<M>(&k.r[0], &xd), lt_times::<M>(&k.r[1], &xd)];
-        let tips = TipStates {
-            p: [&p[0], &p[1]],
-            rot: [&rot_rows[0], &rot_rows[1]],
-            twist: [&moved[0], &moved[1]],
-        };
-        let kt = P::object_kinematics::<M>(&tips);
+        let moved: [SVector<f64, M>; NA] = core::array::from_fn(|i| lt_times::<M>(&k.r[i], &xd));
+        let tip = tip_states(&p, &rot_rows, &moved);
+        let tips: TipStates<'_, M, NA> = core::array::from_fn(|i| &tip[i]);
+        let kt = P::object_kinematics(&tips);
         worst_transport = worst_transport.max(rel_err(kt.nu_obj.as_slice(), xd.as_slice()));
-        worst_transport = worst_transport.max(kt.a_qd.amax() / xd.amax());
+        for a in &kt.a_qd {
+            worst_transport = worst_transport.max(a.amax() / xd.amax());
+        }
     }
     assert!(
         worst_kin <= TOL,
@@ -192,14 +201,13 @@ macro_rules! pair {
         #[cfg(feature = $feature)]
         #[test]
         fn $pair() {
-            use coopdyn_generated::$pair as generated;
-            const M: usize = if generated::MODEL.planar { 3 } else { 6 };
-            check::<generated::Kernels, M>(stringify!($pair), 0x0b1e_c700);
+            use coopdyn_generated::$pair as g;
+            check::<g::Kernels, { task_dim(&g::MODEL) }, { g::DOFS.len() }>(
+                stringify!($pair),
+                0x0b1e_c700,
+            );
         }
     };
 }
 
-pair!("pair-ur5_pair", ur5_pair);
-pair!("pair-planar_pair", planar_pair);
-pair!("pair-dual_panda", dual_panda);
-pair!("pair-ur5_panda", ur5_panda);
+bundled_pairs!(pair);

@@ -13,7 +13,7 @@ mod sim_support;
 
 use coopdyn_tools::sim::ControlHold;
 use coopdyn_tools::sim::run::{PathKind, Scenario};
-use sim_support::{norm, pairs};
+use sim_support::{min_inertia, norm, pairs};
 
 const OFFSET: [f64; 6] = [0.02, -0.01, 0.015, 0.02, 0.0, -0.01];
 
@@ -25,7 +25,7 @@ fn envelope(t: f64) -> f64 {
 fn hold_converges_as_the_linear_error_dynamics_on_every_pair() {
     let list = pairs();
     assert!(!list.is_empty());
-    for (sim, _) in list {
+    for sim in list {
         let planar = sim.model().planar;
         let mut sc = Scenario::new("hold", PathKind::Hold, 2.5);
         sc.hold = ControlHold::PerStage;
@@ -85,7 +85,7 @@ fn hold_converges_as_the_linear_error_dynamics_on_every_pair() {
 /// homogeneous solution `e(5)(1 + 8τ)e^{−8τ} + ė(5) τ e^{−8τ}` (τ = t − 5) within 1 % + 1e-10.
 #[test]
 fn firmware_loop_tracks_lift_translate_rotate_on_every_pair() {
-    for (sim, _) in pairs() {
+    for sim in pairs() {
         let name = sim.model().name;
         let mut sc = Scenario::new("lift_translate_rotate", PathKind::LiftTranslateRotate, 6.0);
         sc.hold = ControlHold::ZeroOrder;
@@ -128,7 +128,7 @@ fn firmware_loop_tracks_lift_translate_rotate_on_every_pair() {
 /// integral 1/K_p, so `|e(t)| ≤ sup|d| / K_p` (zero initial error).
 #[test]
 fn ten_percent_mass_mismatch_keeps_the_error_bounded() {
-    for (sim, min_inertia) in pairs() {
+    for sim in pairs() {
         let model = sim.model();
         let mut sc = Scenario::new("lift_translate_rotate", PathKind::LiftTranslateRotate, 6.0);
         sc.hold = ControlHold::PerStage;
@@ -140,7 +140,7 @@ fn ten_percent_mass_mismatch_keeps_the_error_bounded() {
             .samples
             .iter()
             .step_by(50)
-            .map(|s| min_inertia(&s.q))
+            .map(|s| min_inertia(sim, &s.q))
             .fold(f64::INFINITY, f64::min);
         let dy = 0.1 * model.object.mass * (norm(&model.gravity) + a_max);
         let bound = dy / lam / sc.kp;
@@ -170,7 +170,7 @@ fn ten_percent_mass_mismatch_keeps_the_error_bounded() {
 /// error stays below 1e-9 at every sample, and so does each step's drift before the projection.
 #[test]
 fn closure_error_below_1e_9_over_10_s() {
-    for (sim, _) in pairs() {
+    for sim in pairs() {
         let mut sc = Scenario::new("lift_translate_rotate", PathKind::LiftTranslateRotate, 10.0);
         (sc.squeeze, sc.pull) = (20.0, 10.0);
         let rec = sim.run(&sc, &mut |_| {}).expect("run");

@@ -9,7 +9,7 @@ use coopdyn_tools::sim::run::{PathKind, Scenario, decoupling};
 
 #[test]
 fn object_motion_does_not_see_the_internal_wrench() {
-    for (sim, _) in sim_support::pairs() {
+    for sim in sim_support::pairs() {
         let planar = sim.model().planar;
         let (path, dur) = if planar {
             (PathKind::Circle, 4.0)
@@ -38,14 +38,21 @@ fn object_motion_does_not_see_the_internal_wrench() {
             "{name}: |ε − ε_d| = {:e}",
             d.max_eps_error
         );
-        // The load cycle was really applied: ε reached the squeeze level.
-        let peak = d
-            .loaded
-            .samples
-            .iter()
-            .map(|s| s.eps_d[..3].iter().map(|x| x * x).sum::<f64>().sqrt())
-            .fold(0.0, f64::max);
-        assert!((peak - 150.0).abs() < 1e-9, "{name}: peak |ε_d| = {peak}");
+        // The load cycle was really applied: every block of ε (arm k + 1 against arm 1) reached
+        // the squeeze level.
+        let blocks = sim.model().arms.len() - 1;
+        for b in 0..blocks {
+            let peak = d
+                .loaded
+                .samples
+                .iter()
+                .map(|s| s.eps_d[b][..3].iter().map(|x| x * x).sum::<f64>().sqrt())
+                .fold(0.0, f64::max);
+            assert!(
+                (peak - 150.0).abs() < 1e-9,
+                "{name}: block {b}: peak |ε_d| = {peak}"
+            );
+        }
         eprintln!(
             "{name}: |Δp| {:.1e} m, |Δθ| {:.1e} rad, |ε − ε_d| {:.1e}",
             d.max_position_diff, d.max_rotation_diff, d.max_eps_error

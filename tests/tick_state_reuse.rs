@@ -6,8 +6,13 @@
 //!
 //! Run with `cargo test --release --features all-pairs --test tick_state_reuse`.
 
-use coopdyn_runtime::closed_chain::Config;
+#[macro_use]
+mod support;
+
+use coopdyn_runtime::closed_chain::{ClosedChain, Config, Flat, Pair};
+use coopdyn_tools::checks::ChainChecks;
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
+use support::task_dim;
 
 /// Forces the damped fallback on every state (conditioning threshold above any pivot ratio).
 const DAMPED: Config = Config {
@@ -22,37 +27,42 @@ const SINGULAR: Config = Config {
     ..Config::DEFAULT
 };
 
+fn check<P: Pair<M, NA>, const M: usize, const NA: usize>() {
+    type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
+    let mut rng = XorShift64::new(0x2E05_E000);
+    let opts = SampleOptions::default();
+    let configs = [Config::DEFAULT, DAMPED, SINGULAR];
+    let mut ts = Cc::<P, M, NA>::tick_state(&P::Joints::ZERO, &P::Joints::ZERO, &Config::DEFAULT);
+    for k in 0..300 {
+        let (mut q, qd) =
+            Cc::<P, M, NA>::random_state(&mut rng, &opts).expect("closure-consistent state");
+        if k % 7 == 3 {
+            let q = q.as_flat_mut();
+            let n = q.len();
+            q[k % n] = f64::NAN;
+        }
+        let cfg = &configs[k % configs.len()];
+        let fresh = Cc::<P, M, NA>::tick_state(&q, &qd, cfg);
+        Cc::<P, M, NA>::tick_state_in(&q, &qd, cfg, &mut ts);
+        assert_eq!(
+            format!("{ts:?}"),
+            format!("{fresh:?}"),
+            "{}: state {k} (config {}) differs when reused",
+            P::MODEL.name,
+            k % configs.len()
+        );
+    }
+}
+
 macro_rules! pair {
     ($feature:literal, $pair:ident) => {
         #[cfg(feature = $feature)]
         #[test]
         fn $pair() {
-            use coopdyn_generated::$pair::ClosedChain as Cc;
-            let mut rng = XorShift64::new(0x2E05_E000);
-            let opts = SampleOptions::default();
-            let configs = [Config::DEFAULT, DAMPED, SINGULAR];
-            let mut ts = Cc::tick_state(&[0.0; _], &[0.0; _], &Config::DEFAULT);
-            for k in 0..300 {
-                let (mut q, qd) =
-                    Cc::random_state(&mut rng, &opts).expect("closure-consistent state");
-                if k % 7 == 3 {
-                    q[k % q.len()] = f64::NAN;
-                }
-                let cfg = &configs[k % configs.len()];
-                let fresh = Cc::tick_state(&q, &qd, cfg);
-                Cc::tick_state_in(&q, &qd, cfg, &mut ts);
-                assert_eq!(
-                    format!("{ts:?}"),
-                    format!("{fresh:?}"),
-                    "state {k} (config {}) differs when reused",
-                    k % configs.len()
-                );
-            }
+            use coopdyn_generated::$pair as g;
+            check::<g::Kernels, { task_dim(&g::MODEL) }, { g::DOFS.len() }>();
         }
     };
 }
 
-pair!("pair-ur5_pair", ur5_pair);
-pair!("pair-planar_pair", planar_pair);
-pair!("pair-dual_panda", dual_panda);
-pair!("pair-ur5_panda", ur5_panda);
+bundled_pairs!(pair);

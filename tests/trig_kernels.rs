@@ -8,12 +8,14 @@
 //!
 //! Run with `cargo test --release --features all-pairs --test trig_kernels`.
 
+#[macro_use]
 mod support;
 
 use coopdyn_runtime::arm::{Arm, jacobian_rate};
+use coopdyn_runtime::closed_chain::{ArmAt, ArmSet, KernelVisitor, Pair};
 use coopdyn_runtime::model::JointKind;
 use coopdyn_tools::reference::closure::XorShift64;
-use support::{random_q, random_vec, rel_err};
+use support::{random_q, random_vec, rel_err, task_dim};
 
 const STATES: usize = 1000;
 /// The `_trig` kernels run the same expressions as the plain ones (only the sines and cosines
@@ -112,25 +114,35 @@ fn check_arm<A: Arm<N>, const N: usize>(label: &str, seed: u64) {
     );
 }
 
+/// [`check_arm`] on every arm of the pair, arm `i` (0-based) with seed `0x7216_0001 + i`.
+struct CheckArms {
+    pair: &'static str,
+}
+
+impl<const M: usize> KernelVisitor<M> for CheckArms {
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt) {
+        check_arm::<A, N>(
+            &format!("{} arm {}", self.pair, at.index + 1),
+            0x7216_0001 + at.index as u64,
+        );
+    }
+}
+
+fn check_pair<P: Pair<M, NA>, const M: usize, const NA: usize>() {
+    <P::Arms as ArmSet<M, NA>>::for_each_kernel(&mut CheckArms {
+        pair: P::MODEL.name,
+    });
+}
+
 macro_rules! pair {
     ($feature:literal, $pair:ident) => {
         #[cfg(feature = $feature)]
         #[test]
         fn $pair() {
-            use coopdyn_generated::$pair as generated;
-            check_arm::<generated::arm1::Kernels, { generated::arm1::DOF }>(
-                concat!(stringify!($pair), " arm 1"),
-                0x7216_0001,
-            );
-            check_arm::<generated::arm2::Kernels, { generated::arm2::DOF }>(
-                concat!(stringify!($pair), " arm 2"),
-                0x7216_0002,
-            );
+            use coopdyn_generated::$pair as g;
+            check_pair::<g::Kernels, { task_dim(&g::MODEL) }, { g::DOFS.len() }>();
         }
     };
 }
 
-pair!("pair-ur5_pair", ur5_pair);
-pair!("pair-planar_pair", planar_pair);
-pair!("pair-dual_panda", dual_panda);
-pair!("pair-ur5_panda", ur5_panda);
+bundled_pairs!(pair);

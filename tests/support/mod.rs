@@ -56,3 +56,45 @@ pub const LAX: Config = Config {
 pub fn finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
+
+/// Calls `$m!("pair-<name>", <name>)` for every bundled pair (the pair modules exist only under
+/// their `pair-<name>` features, which the invoked macro puts its items under): the one list the
+/// typed per-pair tests share, so a newly bundled pair is one line here.
+#[allow(unused_macros)]
+macro_rules! bundled_pairs {
+    ($m:ident) => {
+        $m!("pair-ur5_pair", ur5_pair);
+        $m!("pair-planar_pair", planar_pair);
+        $m!("pair-dual_panda", dual_panda);
+        $m!("pair-ur5_panda", ur5_panda);
+        $m!("pair-tri_ur5", tri_ur5);
+        $m!("pair-quad_mixed", quad_mixed);
+    };
+}
+
+/// Task dimension `M` of a pair model (6, or 3 when planar): for the const arguments of the typed
+/// per-pair tests, `{ task_dim(&g::MODEL) }`.
+pub const fn task_dim(model: &coopdyn_runtime::model::PairModel) -> usize {
+    if model.planar { 3 } else { 6 }
+}
+
+/// Every arm's joints as a range of the stacked joint vector (pair.toml order).
+pub fn arm_ranges(model: &coopdyn_runtime::model::PairModel) -> Vec<std::ops::Range<usize>> {
+    let mut at = 0;
+    model
+        .arms
+        .iter()
+        .map(|a| {
+            let r = at..at + a.joints.len();
+            at = r.end;
+            r
+        })
+        .collect()
+}
+
+/// Every joint of the pair, arms stacked in pair.toml order.
+pub fn pair_joints(
+    model: &coopdyn_runtime::model::PairModel,
+) -> Vec<&'static coopdyn_runtime::model::JointModel> {
+    model.arms.iter().flat_map(|a| a.joints.iter()).collect()
+}

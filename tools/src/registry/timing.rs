@@ -1,5 +1,5 @@
-//! Timing runs behind [`ClosedChainDyn::bench_tick`](super::ClosedChainDyn::bench_tick) and
-//! [`ClosedChainDyn::time_part`](super::ClosedChainDyn::time_part) (`std` only): a ring of
+//! Timing runs behind [`PairEntry::bench_tick`](super::PairEntry::bench_tick) and
+//! [`PairEntry::time_part`](super::PairEntry::time_part): a ring of
 //! closure-consistent inputs, and timed loops that are monomorphised per pair and per part (the
 //! only dynamic dispatch is the one call that starts a run, never one per tick).
 //!
@@ -75,7 +75,7 @@ impl ArmKernel {
     }
 }
 
-/// A part of the control tick that [`ClosedChainDyn::time_part`](super::ClosedChainDyn::time_part)
+/// A part of the control tick that [`PairEntry::time_part`](super::PairEntry::time_part)
 /// can time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TimedPart {

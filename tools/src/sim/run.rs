@@ -279,7 +279,7 @@ pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
         ));
     }
     if sc.path == PathKind::Circle && !model.planar {
-        return Err("the circle scenario is planar (SPEC.md §4)".into());
+        return Err("the circle scenario is for planar pairs (SPEC.md §4)".into());
     }
     if !(sc.dt > 0.0 && sc.duration >= 0.0) {
         return Err("the scenario needs dt > 0 and a duration ≥ 0".into());
