@@ -14,9 +14,8 @@
 mod support;
 
 use coopdyn_runtime::arm::Arm;
-use coopdyn_runtime::closed_chain::flat::segment;
-use coopdyn_runtime::closed_chain::{ArmAt, ArmSet, Flat, KernelVisitor, Pair};
-use coopdyn_tools::registry::timing::{PartScratch, call_tick_part};
+use coopdyn_runtime::closed_chain::{ArmAt, ArmSet, KernelVisitor, Pair};
+use coopdyn_tools::registry::timing::{PartScratch, arm_inputs, call_tick_part};
 use coopdyn_tools::registry::{TickInputs, TimedPart, closed_state_ring, tick_inputs};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -120,17 +119,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> KernelVisitor<M>
             return;
         }
         self.seen.push(N);
-        let ring: Vec<([f64; N], [f64; N], [f64; N])> = self
-            .ring
-            .iter()
-            .map(|s| {
-                (
-                    segment::<N>(s.q.as_flat(), at.joints),
-                    segment::<N>(s.qd.as_flat(), at.joints),
-                    segment::<N>(s.qdd.as_flat(), at.joints),
-                )
-            })
-            .collect();
+        let ring = arm_inputs::<P, M, NA, N>(self.ring, at);
         arm_benches::<A, RefArm<P, A, M, NA>, N, _>(
             self.c,
             &format!("{}/arm{}", self.name, at.index + 1),

@@ -253,17 +253,3 @@ impl ClosureErrors {
         out
     }
 }
-
-/// The object's closure velocity as one `M(N − 1)` vector (block `k − 1` = arm `k` against arm 1).
-pub fn stacked_a_qd<E: Flat, const M: usize, const NA: usize>(
-    object: &ObjectKinematics<M, NA>,
-) -> E {
-    E::from_fn(|r| {
-        object
-            .a_qd
-            .get(1 + r / M)
-            .and_then(|b| b.get(r % M))
-            .copied()
-            .unwrap_or(0.0)
-    })
-}

@@ -184,19 +184,26 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> KernelVisitor<M> for TimeA
         if at.index != self.arm {
             return;
         }
-        let ring: Vec<([f64; N], [f64; N], [f64; N])> = self
-            .ring
-            .iter()
-            .map(|s| {
-                (
-                    segment::<N>(s.q.as_flat(), at.joints),
-                    segment::<N>(s.qd.as_flat(), at.joints),
-                    segment::<N>(s.qdd.as_flat(), at.joints),
-                )
-            })
-            .collect();
+        let ring = arm_inputs::<P, M, NA, N>(self.ring, at);
         self.out = Some(time_arm::<A, N, M, K>(self.kernel, &ring, self.iterations));
     }
+}
+
+/// The `(q, q̇, q̈)` of the arm at `at` from every entry of `ring`, cut out once so that a timed
+/// loop over one arm's kernel does not copy them.
+pub fn arm_inputs<P: Pair<M, NA>, const M: usize, const NA: usize, const N: usize>(
+    ring: &[TickInputs<P, M, NA>],
+    at: ArmAt,
+) -> Vec<([f64; N], [f64; N], [f64; N])> {
+    ring.iter()
+        .map(|s| {
+            (
+                segment::<N>(s.q.as_flat(), at.joints),
+                segment::<N>(s.qd.as_flat(), at.joints),
+                segment::<N>(s.qdd.as_flat(), at.joints),
+            )
+        })
+        .collect()
 }
 
 /// Wall time of `iterations` calls of `part`.
