@@ -45,11 +45,12 @@ trap 'rm -rf "$tmp"' EXIT
 # tool z; 2 kg object; weighted 1/2, 1/2): exactly robots/ur5_pair. Other pairs get no Pinocchio
 # tick column (pin_tick refuses arms that are not 6-joint); every arm gets the per-arm kernels.
 pins=()
-if "$bin" pairs | grep -q '^ur5_pair'; then
+pairs=$("$bin" pairs | cut -f1)
+if grep -qx ur5_pair <<< "$pairs"; then
   "$pin" robots/ur5_pair/ur5.urdf tool0 > "$tmp/ur5_pair.txt"
   pins+=(--pinocchio "ur5_pair=$tmp/ur5_pair.txt")
 fi
-for pair in $("$bin" pairs | cut -f1); do
+for pair in $pairs; do
   toml=robots/$pair/pair.toml
   [ -f "$toml" ] || continue
   urdfs=($(sed -n 's/^urdf *= *"\(.*\)".*/\1/p' "$toml"))

@@ -15,13 +15,13 @@ pub fn run() -> Result<(), String> {
             Distribution::Orthogonal => "orthogonal".to_string(),
             Distribution::NoSqueeze => "no_squeeze".to_string(),
         };
-        println!(
+        super::print_line(&format!(
             "{}\tjoints {}\t{}\t{}",
             m.name,
             dofs.join("+"),
             if m.planar { "planar" } else { "spatial" },
             dist
-        );
+        ))?;
     }
     Ok(())
 }
