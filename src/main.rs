@@ -56,10 +56,11 @@ enum Command {
     },
     /// Run a scenario on a bundled pair in the closed-loop simulator; write a CSV and PNG plots.
     Simulate {
-        /// The pair's name (see `coopdyn pairs`).
-        #[arg(long, default_value = "ur5_pair")]
-        pair: String,
-        /// lift_translate_rotate, hold, decoupling, or circle (planar pairs).
+        /// The pair's name (see `coopdyn pairs`); default ur5_pair (for depascali_bar: P's own
+        /// end-effector set-up unless a pair is given).
+        #[arg(long)]
+        pair: Option<String>,
+        /// lift_translate_rotate, hold, decoupling, circle (planar pairs), or depascali_bar.
         #[arg(long, default_value = "lift_translate_rotate")]
         scenario: String,
         /// The output folder.
@@ -121,7 +122,7 @@ fn main() -> ExitCode {
             inertia_factor,
             torque_noise,
         }) => cli::simulate::run(
-            &pair,
+            pair.as_deref(),
             &scenario,
             &out,
             &cli::simulate::PlantOptions {

@@ -9,6 +9,7 @@ extern crate std;
 
 pub mod arm;
 pub mod closed_chain;
+pub mod formation;
 pub mod kernels;
 pub mod model;
 

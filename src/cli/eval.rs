@@ -112,11 +112,38 @@ fn closed_chain_values(
         out.insert("fd_qdd".into(), json!(qdd));
         out.insert("fd_eps".into(), json!(eps));
     }
+    // De Pascali's quantities (P's conventions, M entries per end effector, M_i = Λ_i(q_i)).
+    let ee = m * cc.dofs().len();
+    let h_sigma = optional(state, index, "h_sigma", ee)?;
+    let h_x = optional(state, index, "h_x", ee)?;
+    let h_int_d = optional(state, index, "h_int_d", ee)?;
+    let pair_of = match (&h_x, &h_int_d) {
+        (Some(x), Some(d)) => Some((x.as_slice(), d.as_slice())),
+        (None, None) => None,
+        _ => {
+            return Err(format!(
+                "state {index}: \"h_x\" and \"h_int_d\" go together (the allocator needs both)"
+            ));
+        }
+    };
+    if h_sigma.is_some() || pair_of.is_some() {
+        let f = cc
+            .evaluate_formation(q, qd, h_sigma.as_deref(), pair_of)
+            .map_err(|e| format!("state {index}: {e}"))?;
+        if let Some(h) = f.h_int {
+            out.insert("h_int".into(), json!(h));
+        }
+        if let Some(h) = f.h_w {
+            out.insert("h_w".into(), json!(h));
+        }
+    }
     Ok(out)
 }
 
 /// The keys a state may have.
-const STATE_KEYS: [&str; 5] = ["q", "qd", "nu_dot", "eps", "tau"];
+const STATE_KEYS: [&str; 8] = [
+    "q", "qd", "nu_dot", "eps", "tau", "h_sigma", "h_x", "h_int_d",
+];
 
 /// Unknown keys are errors (a typo such as `"tua"` must not silently drop an output).
 fn check_keys(obj: &Map<String, Value>, known: &[&str], what: &str) -> Result<(), String> {

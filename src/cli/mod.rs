@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod bench_table;
+pub mod de_pascali;
 pub mod demo;
 pub mod eval;
 pub mod gen_crate;

@@ -9,7 +9,13 @@ pub fn find_sim(name: &str) -> Result<&'static dyn SimDyn, String> {
 }
 
 /// Scenario names `coopdyn simulate` accepts.
-pub const NAMES: [&str; 4] = ["lift_translate_rotate", "hold", "decoupling", "circle"];
+pub const NAMES: [&str; 5] = [
+    "lift_translate_rotate",
+    "hold",
+    "decoupling",
+    "circle",
+    "depascali_bar",
+];
 
 /// The load cycle of the demo (N): squeeze to 20, pull to 10.
 pub const DEMO_LOAD: (f64, f64) = (20.0, 10.0);

@@ -136,13 +136,23 @@ fn check_plant(p: &PlantOptions) -> Result<(), String> {
 
 /// `coopdyn simulate`.
 pub fn run(
-    pair: &str,
+    pair: Option<&str>,
     scenario_name: &str,
     out: &Path,
     plant: &PlantOptions,
 ) -> Result<(), String> {
-    let sim = scenario::find_sim(pair)?;
     check_plant(plant)?;
+    if scenario_name == super::de_pascali::NAME {
+        if plant.mass_factor != 1.0 || plant.inertia_factor != 1.0 || plant.torque_noise != 0.0 {
+            return Err(format!(
+                "{} runs on the nominal plant (no --mass-factor, --inertia-factor or --torque-noise)",
+                super::de_pascali::NAME
+            ));
+        }
+        let sim = pair.map(scenario::find_sim).transpose()?;
+        return super::de_pascali::run(sim, out);
+    }
+    let sim = scenario::find_sim(pair.unwrap_or(super::demo::DEMO_PAIR))?;
     create_dir(out)?;
     if scenario_name == "decoupling" {
         if plant.mass_factor != 1.0 || plant.inertia_factor != 1.0 || plant.torque_noise != 0.0 {

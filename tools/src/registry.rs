@@ -10,10 +10,12 @@ pub mod timing;
 
 use crate::dense::{self, DePascali, rows};
 use crate::reference::ClosedState;
+use crate::sim::de_pascali::{DpRecord, DpScenario};
 use crate::sim::run::{Record, Scenario, SimDyn, run_scenario};
 use coopdyn_runtime::closed_chain::{
     ArmSet, ClosedChain, ClosedChainMatrices, Config, Flat, Pair, Status,
 };
+use coopdyn_runtime::formation::EeWrenches;
 use coopdyn_runtime::kernels::PairKernels;
 use coopdyn_runtime::model::PairModel;
 use std::time::Duration;
@@ -50,6 +52,13 @@ pub struct ClosedChainEval {
     pub status: Vec<&'static str>,
 }
 
+/// De Pascali's quantities of one state (the `eval` CLI's keys `h_int`, `h_w`), flat.
+#[derive(Clone, Debug, Default)]
+pub struct FormationEval {
+    pub h_int: Option<Vec<f64>>,
+    pub h_w: Option<Vec<f64>>,
+}
+
 /// A pair behind slices: its model and kernels, the closed-chain layer, the timing harness and the
 /// simulator. Lengths are checked; errors are messages.
 pub trait PairEntry: SimDyn {
@@ -69,6 +78,17 @@ pub trait PairEntry: SimDyn {
         eps: Option<&[f64]>,
         tau: Option<&[f64]>,
     ) -> Result<ClosedChainEval, String>;
+    /// De Pascali's quantities at `(q, q̇)` with the end effectors' inertias `M_i = Λ_i(q_i)`, in
+    /// P's conventions (flat lists of `M` entries per end effector): with `h_sigma`, the internal
+    /// wrenches `h^int` of P eq. 23a; with `h_x` and `h_int_d`, the allocator's term `h_w` of
+    /// eq. 30 (alone, not `h_x + h_w`).
+    fn evaluate_formation(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        h_sigma: Option<&[f64]>,
+        h_x_and_int_d: Option<(&[f64], &[f64])>,
+    ) -> Result<FormationEval, String>;
     /// Latency (ns) of each of `iterations` `track_tick` calls (tracking wrapper included),
     /// cycling through `states` (closure-consistent, e.g. from [`closed_state_ring`]) after a
     /// warm-up. The timed loop is monomorphised: no dynamic call per tick. Each value includes
@@ -126,6 +146,16 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> SimDyn for Entry<P, M, NA>
     }
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String> {
         run_scenario::<P, M, NA>(sc, progress)
+    }
+    fn run_de_pascali(
+        &self,
+        sc: &DpScenario,
+        gains: &coopdyn_runtime::closed_chain::ImpedanceGains,
+    ) -> Result<DpRecord, String> {
+        crate::sim::de_pascali::run_arms::<P, M, NA>(sc, gains)
+    }
+    fn run_de_pascali_decoupled(&self, sc: &DpScenario) -> Result<(f64, DpRecord), String> {
+        crate::sim::de_pascali::run_arms_decoupled::<P, M, NA>(sc)
     }
 }
 
@@ -206,6 +236,57 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> PairEntry for Entry<P, M, 
             out.fd_eps = Some(e.as_flat().to_vec());
         }
         out.status = status.names().collect();
+        Ok(out)
+    }
+    fn evaluate_formation(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        h_sigma: Option<&[f64]>,
+        h_x_and_int_d: Option<(&[f64], &[f64])>,
+    ) -> Result<FormationEval, String> {
+        type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
+        let q: P::Joints = flat("q", q)?;
+        let qd: P::Joints = flat("qd", qd)?;
+        let cfg = Config {
+            closure_fatal: false,
+            ..Config::DEFAULT
+        };
+        let ts = Cc::<P, M, NA>::tick_state(&q, &qd, &cfg);
+        let inertia = Cc::<P, M, NA>::ee_inertias(&ts).ok_or(
+            "an arm's end-effector inertia J D⁻¹ Jᵀ is not positive definite (singular arm)",
+        )?;
+        let formation = Cc::<P, M, NA>::formation(&ts);
+        let wrenches = |name: &str, v: &[f64]| -> Result<EeWrenches<M, NA>, String> {
+            if v.len() != M * NA {
+                return Err(format!(
+                    "\"{name}\" has {} entries, expected {}",
+                    v.len(),
+                    M * NA
+                ));
+            }
+            finite(name, v)?;
+            Ok(EeWrenches::from_flat(v))
+        };
+        let flat_out = |h: &EeWrenches<M, NA>| {
+            let mut v = vec![0.0; M * NA];
+            h.flat(&mut v);
+            v
+        };
+        let singular = "the formation's constraint system is not positive definite";
+        let mut out = FormationEval::default();
+        if let Some(hs) = h_sigma {
+            let h = formation
+                .internal_wrenches(&inertia, &wrenches("h_sigma", hs)?)
+                .ok_or(singular)?;
+            out.h_int = Some(flat_out(&h));
+        }
+        if let Some((hx, hd)) = h_x_and_int_d {
+            let h = formation
+                .allocate(&inertia, &wrenches("h_x", hx)?, &wrenches("h_int_d", hd)?)
+                .ok_or(singular)?;
+            out.h_w = Some(flat_out(&h));
+        }
         Ok(out)
     }
     fn bench_tick(&self, states: &[ClosedState], iterations: usize) -> Result<Vec<f64>, String> {

@@ -27,6 +27,7 @@ mod control;
 pub mod distribution;
 mod dynamics;
 pub mod flat;
+pub mod impedance;
 pub mod linalg;
 pub mod matrices;
 pub mod object;
@@ -41,6 +42,7 @@ pub use arm_set::{
 pub use arm_state::{ArmState, TipState};
 pub use distribution::DistributionBlocks;
 pub use flat::Flat;
+pub use impedance::{ImpedanceCommand, ImpedanceGains};
 pub use matrices::{ClosedChainMatrices, Matrices};
 pub use object::{ObjectKinematics, ObjectWrenches, TipStates};
 pub use state::{ClosureErrors, State};

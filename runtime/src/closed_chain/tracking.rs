@@ -186,6 +186,19 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
     }
 }
 
+/// Every entry of a reference is finite.
+pub(crate) fn reference_finite<const M: usize>(reference: &ObjectReference<M>) -> bool {
+    let [r0, r1, r2] = &reference.rot;
+    all_finite(&[
+        &reference.p,
+        r0,
+        r1,
+        r2,
+        reference.twist.as_slice(),
+        reference.accel.as_slice(),
+    ])
+}
+
 /// All tracking inputs (reference, desired and measured `ε`, gains, `dt`) are finite.
 pub(crate) fn inputs_finite<E: Flat, const M: usize>(
     reference: &ObjectReference<M>,
@@ -194,20 +207,14 @@ pub(crate) fn inputs_finite<E: Flat, const M: usize>(
     gains: &Gains<M>,
     dt: f64,
 ) -> bool {
-    let [r0, r1, r2] = &reference.rot;
     let measured = eps_measured.map_or(&[][..], |e| e.as_flat());
-    all_finite(&[
-        &reference.p,
-        r0,
-        r1,
-        r2,
-        reference.twist.as_slice(),
-        reference.accel.as_slice(),
-        eps_desired.as_flat(),
-        measured,
-        gains.kp.as_slice(),
-        gains.kd.as_slice(),
-        gains.ki_eps.as_slice(),
-        &[gains.k_null, dt],
-    ])
+    reference_finite(reference)
+        && all_finite(&[
+            eps_desired.as_flat(),
+            measured,
+            gains.kp.as_slice(),
+            gains.kd.as_slice(),
+            gains.ki_eps.as_slice(),
+            &[gains.k_null, dt],
+        ])
 }

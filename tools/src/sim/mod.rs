@@ -12,6 +12,7 @@
 //! RK4 stages (`sample == false`), which integrates the continuous-time control law: the setting in
 //! which U eq. 68–69 hold exactly.
 
+pub mod de_pascali;
 pub mod plant;
 pub mod projection;
 pub mod run;

@@ -406,6 +406,17 @@ pub trait SimDyn: Sync {
     fn model(&self) -> &'static PairModel;
     /// [`run_scenario`] on this pair.
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String>;
+    /// De Pascali's experiment on this pair's arms ([`super::de_pascali::run_arms`]).
+    fn run_de_pascali(
+        &self,
+        sc: &super::de_pascali::DpScenario,
+        gains: &coopdyn_runtime::closed_chain::ImpedanceGains,
+    ) -> Result<super::de_pascali::DpRecord, String>;
+    /// The decoupled law on the same experiment ([`super::de_pascali::run_arms_decoupled`]).
+    fn run_de_pascali_decoupled(
+        &self,
+        sc: &super::de_pascali::DpScenario,
+    ) -> Result<(f64, super::de_pascali::DpRecord), String>;
 }
 
 /// Result of the decoupling experiment (U §7, eq. 68–69).
