@@ -164,7 +164,7 @@ fn eval_wrong_shape_and_unknown_or_missing_keys() {
     );
     eval_fails(
         &format!("{{\"states\":[{{\"q\":{qs},\"qd\":{z},\"tua\":{z}}}]}}"),
-        "state 0: unknown key \"tua\" (known keys: q, qd, nu_dot, eps, tau)",
+        "state 0: unknown key \"tua\" (known keys: q, qd, nu_dot, eps, tau, h_sigma, h_x, h_int_d)",
     );
     eval_fails(
         &format!(
@@ -172,6 +172,22 @@ fn eval_wrong_shape_and_unknown_or_missing_keys() {
             list(&vec![0.0; n - k])
         ),
         "state 0: \"nu_dot\" and \"eps\" go together (the control law needs both)",
+    );
+    // De Pascali's keys: M entries per end effector, the allocator's two inputs together.
+    let ee = k + k / (coopdyn_generated::PAIRS[0].model().arms.len() - 1);
+    eval_fails(
+        &format!(
+            "{{\"states\":[{{\"q\":{qs},\"qd\":{z},\"h_x\":{}}}]}}",
+            list(&vec![0.0; ee])
+        ),
+        "state 0: \"h_x\" and \"h_int_d\" go together (the allocator needs both)",
+    );
+    eval_fails(
+        &format!(
+            "{{\"states\":[{{\"q\":{qs},\"qd\":{z},\"h_sigma\":{}}}]}}",
+            list(&vec![0.0; ee + 1])
+        ),
+        &format!("state 0: \"h_sigma\" has {} entries, expected {ee}", ee + 1),
     );
 }
 

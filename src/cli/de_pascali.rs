@@ -153,6 +153,15 @@ fn write_figures(loaded: &DpRecord, free: &DpRecord, out: &Path) -> Result<Vec<S
             ],
         ));
     }
+    let f = name("internal_wrenches.png");
+    figure(
+        &f,
+        &format!("{}: traction/compression load cycle (cf. P fig. 6)", loaded.name),
+        "time (s)",
+        &panels,
+        arms.max(1),
+    )?;
+    files.push(f.display().to_string());
     // Fig. 7: z motion and rotation about z, both runs.
     let comp: [(&str, &str, fn(&DpSample) -> f64, fn(&DpSample) -> f64); 6] = [
         ("z position", "m", |s| s.p[2], |s| s.p_d[2]),
@@ -258,9 +267,9 @@ fn arm_gains(sc: &DpScenario) -> ImpedanceGains {
 /// heavier than the controllers' model.
 struct Comparison {
     u_nominal: f64,
-    u_record: DpRecord,
-    p_heavy: f64,
+    p_heavy: DpRecord,
     u_heavy: f64,
+    u_heavy_record: DpRecord,
 }
 
 fn compare_laws(
@@ -268,18 +277,18 @@ fn compare_laws(
     sc: &DpScenario,
     gains: &ImpedanceGains,
 ) -> Result<Comparison, String> {
-    let (u_nominal, u_record) = p.run_de_pascali_decoupled(sc)?;
+    let (u_nominal, _) = p.run_de_pascali_decoupled(sc)?;
     let heavy = DpScenario {
         object_factor: 1.2,
         ..sc.clone()
     };
-    let p_heavy = p.run_de_pascali(&heavy, gains)?.internal_error();
-    let (u_heavy, _) = p.run_de_pascali_decoupled(&heavy)?;
+    let p_heavy = p.run_de_pascali(&heavy, gains)?;
+    let (u_heavy, u_heavy_record) = p.run_de_pascali_decoupled(&heavy)?;
     Ok(Comparison {
         u_nominal,
-        u_record,
         p_heavy,
         u_heavy,
+        u_heavy_record,
     })
 }
 
@@ -323,13 +332,17 @@ pub fn run(pair: Option<&dyn SimDyn>, out: &Path) -> Result<(), String> {
     if let Some(c) = &decoupled {
         for (what, p_err, u_err) in [
             ("nominal plant", loaded.internal_error(), c.u_nominal),
-            ("plant object 20 % heavier", c.p_heavy, c.u_heavy),
+            (
+                "plant object 20 % heavier",
+                c.p_heavy.internal_error(),
+                c.u_heavy,
+            ),
         ] {
             print_line(&format!(
                 "  internal-force tracking, {what}: impedance + allocator max |h_int - h_int_d| = {p_err:.3e} N; decoupled law (U eq. 66-69) max |eps - eps_d| = {u_err:.3e} (N, N m)"
             ))?;
         }
-        files.push(write_comparison(&loaded, &c.u_record, out)?);
+        files.push(write_comparison(&c.p_heavy, &c.u_heavy_record, out)?);
     }
     print_line(&format!(
         "  wrote {} and {} figures to {}",
