@@ -3,7 +3,8 @@
 //! deterministic, unlike wall time on a shared machine).
 //!
 //! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS` (environment:
-//! `STATES`, closure-consistent states cycled through, default 64; `SEED`, default 7).
+//! `STATES`, closure-consistent states cycled through, default 64; `SEED`, default 7; `PART`,
+//! `track_tick` (default), `tick` or `impedance_tick`).
 
 use coopdyn_tools::registry::{TimedPart, closed_state_ring};
 
@@ -42,7 +43,12 @@ fn main() {
             std::process::exit(1);
         }
     };
-    match cc.time_part(TimedPart::TrackTick, &states, ticks) {
+    let part = match std::env::var("PART").as_deref() {
+        Ok("impedance_tick") => TimedPart::ImpedanceTick,
+        Ok("tick") => TimedPart::Tick,
+        _ => TimedPart::TrackTick,
+    };
+    match cc.time_part(part, &states, ticks) {
         Ok(d) => println!("{name}: {ticks} ticks in {:.3} ms", d.as_secs_f64() * 1e3),
         Err(e) => {
             eprintln!("error: {e}");

@@ -218,6 +218,7 @@ pub fn run(
             TimedPart::TrackingCommand,
             TimedPart::ControlId,
             TimedPart::Tick,
+            TimedPart::ImpedanceTick,
             TimedPart::Matrices,
             TimedPart::ControlPaper,
         ] {

@@ -156,7 +156,10 @@ fn write_figures(loaded: &DpRecord, free: &DpRecord, out: &Path) -> Result<Vec<S
     let f = name("internal_wrenches.png");
     figure(
         &f,
-        &format!("{}: traction/compression load cycle (cf. P fig. 6)", loaded.name),
+        &format!(
+            "{}: traction/compression load cycle (cf. P fig. 6)",
+            loaded.name
+        ),
         "time (s)",
         &panels,
         arms.max(1),

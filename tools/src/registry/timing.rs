@@ -14,7 +14,10 @@ use coopdyn_runtime::closed_chain::{
 use std::hint::black_box;
 
 mod inputs;
-pub use inputs::{BENCH_CONFIG, BENCH_DT, TickInputs, bench_gains, closed_state_ring, tick_inputs};
+pub use inputs::{
+    BENCH_CONFIG, BENCH_DT, BENCH_IMPEDANCE, TickInputs, bench_gains, closed_state_ring,
+    tick_inputs,
+};
 use std::time::{Duration, Instant};
 
 /// A per-arm kernel (names as in the generator's operation counts), plus the per-arm part of
@@ -102,11 +105,13 @@ pub enum TimedPart {
     Tick,
     /// `ClosedChain::track_tick` (the firmware tick: state, tracking wrapper, control law).
     TrackTick,
+    /// `ClosedChain::impedance_tick` (De Pascali's impedance + allocator on the arms).
+    ImpedanceTick,
 }
 
 impl TimedPart {
     /// The pair-level parts, in tick order.
-    pub const PAIR_PARTS: [TimedPart; 8] = [
+    pub const PAIR_PARTS: [TimedPart; 9] = [
         TimedPart::State,
         TimedPart::TrackingCommand,
         TimedPart::ControlId,
@@ -115,6 +120,7 @@ impl TimedPart {
         TimedPart::PaperTick,
         TimedPart::Tick,
         TimedPart::TrackTick,
+        TimedPart::ImpedanceTick,
     ];
 
     /// A short name (`arm1.mass_matrix`, `state`, `track_tick`, ...).
@@ -129,6 +135,7 @@ impl TimedPart {
             TimedPart::PaperTick => "state+matrices+control_paper".into(),
             TimedPart::Tick => "tick".into(),
             TimedPart::TrackTick => "track_tick".into(),
+            TimedPart::ImpedanceTick => "impedance_tick".into(),
         }
     }
 }
@@ -290,6 +297,18 @@ pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
         }
         TimedPart::Tick => {
             let st = C::<P, M, NA>::tick(&s.q, &s.qd, &s.tau_p, &s.tau_f, &cfg, &mut scratch.tau);
+            let _ = black_box((st, &scratch.tau));
+        }
+        TimedPart::ImpedanceTick => {
+            let st = C::<P, M, NA>::impedance_tick(
+                &s.q,
+                &s.qd,
+                &s.reference,
+                &s.h_int_d,
+                &BENCH_IMPEDANCE,
+                &cfg,
+                &mut scratch.tau,
+            );
             let _ = black_box((st, &scratch.tau));
         }
         TimedPart::TrackTick => {

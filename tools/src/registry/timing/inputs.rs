@@ -4,8 +4,9 @@
 
 use crate::reference::{ClosedState, SampleOptions, XorShift64, random_closed_state};
 use coopdyn_runtime::closed_chain::{
-    ClosedChain, Config, Flat, Gains, ObjectReference, Pair, State, TrackingState,
+    ClosedChain, Config, Flat, Gains, ImpedanceGains, ObjectReference, Pair, State, TrackingState,
 };
+use coopdyn_runtime::formation::{EeWrenches, Impedance};
 use coopdyn_runtime::model::PairModel;
 use nalgebra::{Matrix3, SVector};
 
@@ -41,6 +42,17 @@ pub fn bench_gains<const M: usize>() -> Gains<M> {
 /// The configuration of timed runs.
 pub const BENCH_CONFIG: Config = Config::DEFAULT;
 
+/// Gains of the timed impedance + allocator tick (P §IV's impedance).
+pub const BENCH_IMPEDANCE: ImpedanceGains = ImpedanceGains {
+    impedance: Impedance {
+        d: 180.0,
+        delta: 10.0,
+        k: 300.0,
+        kappa: 50.0,
+    },
+    k_null: 10.0,
+};
+
 /// Control period of the timed tracking wrapper (s).
 pub const BENCH_DT: f64 = 1e-3;
 
@@ -68,6 +80,8 @@ pub struct TickInputs<P: Pair<M, NA>, const M: usize, const NA: usize> {
     pub state: State<P, M, NA>,
     /// `ClosedChain::matrices` of `state`.
     pub mats: P::Matrices,
+    /// Desired internal wrenches of the impedance tick (a random pattern's part in `Ker G`).
+    pub h_int_d: EeWrenches<M, NA>,
 }
 
 /// Typed ring from closure-consistent states; refuses states whose tick is not on the normal
@@ -130,6 +144,10 @@ pub fn tick_inputs<P: Pair<M, NA>, const M: usize, const NA: usize>(
             let names: Vec<&str> = st.names().collect();
             return Err(format!("state {k}: track_tick fatal status {names:?}"));
         }
+        let raw = EeWrenches(core::array::from_fn(|_| SVector::from_fn(|_, _| u(10.0))));
+        let h_int_d = Cc::<P, M, NA>::formation(&state.tick)
+            .kernel_part(&raw)
+            .ok_or_else(|| format!("state {k}: G Gᵀ is singular"))?;
         out.push(TickInputs {
             q,
             qd,
@@ -141,6 +159,7 @@ pub fn tick_inputs<P: Pair<M, NA>, const M: usize, const NA: usize>(
             eps_meas,
             state,
             mats,
+            h_int_d,
         });
     }
     Ok(out)
