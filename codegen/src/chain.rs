@@ -7,7 +7,8 @@
 //!   joints are folded into the next actuated joint's origin (or into `tip` after the last one);
 //!   `floating`, `planar`, `spherical` and `<mimic>` joints on the path are errors;
 //! - links before the first actuated joint are fixed to the base and dropped (so is everything
-//!   not below the first actuated joint, e.g. the other arm of a dual-arm URDF);
+//!   not below the first actuated joint, e.g. the other arm of a dual-arm URDF); on a moving base
+//!   (SPEC.md §6) base_link's subtree short of the first actuated joint is lumped into the base;
 //! - everything hanging off the path (any joint type, frozen at q = 0, mimic multipliers and
 //!   offsets ignored), and everything beyond the tip, is lumped into the path body it hangs from:
 //!   each `<inertial>` (origin xyz + rpy) is moved into the body frame and combined with the
@@ -21,7 +22,7 @@ pub mod lump;
 
 use crate::config::{PairConfig, read_pair_config};
 use crate::error::Errors;
-use crate::model::{Arm, Joint, JointKind, Pair, Pose};
+use crate::model::{Arm, Base, Inertia, Joint, JointKind, Pair, Pose};
 use crate::urdf::{JointType, Urdf, read_urdf};
 use frames::{axis_angle, compose, fmt_num, norm, rotation_distance, snap_pose};
 use lump::Lump;
@@ -52,6 +53,9 @@ pub struct Chain {
     pub joints: Vec<Joint>,
     /// Last joint frame `<-` tip frame.
     pub tip: Pose,
+    /// Mass properties of what is fixed to base_link (its subtree short of the first actuated
+    /// path joint), base_link frame: part of a moving base (SPEC.md §6), ignored on a fixed one.
+    pub fixed: Inertia,
 }
 
 /// Where an arm's choices come from, for diagnostics: the pair.toml and its elements.
@@ -107,7 +111,14 @@ fn build_pair(cfg: PairConfig) -> Result<Pair, Errors> {
         urdfs.push((p, canon, loaded));
     }
     let task_dim = if cfg.planar { 3 } else { 6 };
+    if cfg.base.is_some() {
+        shared_urdf_on_moving_base(&cfg, &arm_urdf, &mut errs);
+    }
     let mut arms = Vec::new();
+    let mut base_lump = Lump::default();
+    if let Some(b) = &cfg.base {
+        base_lump.add_body(&Pose::IDENTITY, &b.body);
+    }
     for (i, a) in cfg.arms.iter().enumerate() {
         let (path, _, urdf) = &urdfs[arm_urdf[i]];
         let Some(urdf) = urdf else { continue };
@@ -120,6 +131,7 @@ fn build_pair(cfg: PairConfig) -> Result<Pair, Errors> {
         };
         match resolve_chain(urdf, a.base_link.as_deref(), &a.tip_link, task_dim, &src) {
             Ok(chain) => {
+                base_lump.add_body(&a.base_pose, &chain.fixed);
                 let base_link = match &a.base_link {
                     Some(b) => b.clone(),
                     None => urdf.links[urdf.root].name.clone(),
@@ -151,9 +163,48 @@ fn build_pair(cfg: PairConfig) -> Result<Pair, Errors> {
         object: cfg.object,
         distribution: cfg.distribution,
         home: cfg.home,
+        base: cfg.base.map(|b| Base {
+            kind: b.kind,
+            body: b.body,
+            lumped: base_lump.total(),
+            pose: b.pose,
+        }),
         config_path: cfg.path,
         inputs,
     })
+}
+
+/// On a moving base every arm is its own body: two arms read from one URDF file must be two
+/// copies of one chain (same base_link and tip_link, e.g. two UR5 from `ur5.urdf`), not two arms of
+/// one robot description (a dual-arm URDF's torso would be counted twice and its second arm
+/// lumped into the base).
+fn shared_urdf_on_moving_base(cfg: &PairConfig, arm_urdf: &[usize], errs: &mut Errors) {
+    for (j, b) in cfg.arms.iter().enumerate() {
+        let Some(i) = (0..j).find(|&i| arm_urdf[i] == arm_urdf[j]) else {
+            continue;
+        };
+        let a = &cfg.arms[i];
+        if a.base_link == b.base_link && a.tip_link == b.tip_link {
+            continue;
+        }
+        let msg = format!(
+            "arms {} and {} both come from '{}' as different chains (tips '{}' and '{}'): on a \
+             moving base one URDF cannot serve two arms",
+            i + 1,
+            j + 1,
+            b.urdf,
+            a.tip_link,
+            b.tip_link
+        );
+        let fix = "describe the platform in [base] (mass, inertia) and give each arm its own \
+                   URDF, whose base_link is the arm's mounting flange";
+        errs.push(
+            &cfg.path,
+            cfg.element(&format!("arm#{}.urdf", j + 1)),
+            msg,
+            fix,
+        );
+    }
 }
 
 /// A few tip candidates below `base`: leaf links, deepest paths first.
@@ -330,15 +381,19 @@ pub fn resolve_chain(
 
     // Lumping: each path link and everything hanging off it (or beyond the tip).
     let mut lumps = vec![Lump::default(); joints.len()];
+    let mut fixed = Lump::default();
     let next_on_path: Vec<Option<usize>> = (0..path_links.len())
         .map(|k| path.get(k).copied())
         .collect();
     for (k, &(link, body, pose)) in path_links.iter().enumerate() {
-        let Some(b) = body else { continue };
+        let lump = match body {
+            Some(b) => &mut lumps[b],
+            None => &mut fixed,
+        };
         let mut stack = vec![(link, pose)];
         while let Some((l, t)) = stack.pop() {
             if let Some(inertial) = &urdf.links[l].inertial {
-                lumps[b].add(&t, inertial);
+                lump.add(&t, inertial);
             }
             for &cj in &urdf.child_joints[l] {
                 if l == link && next_on_path[k] == Some(cj) {
@@ -384,7 +439,8 @@ pub fn resolve_chain(
     if !errs.is_empty() {
         return Err(errs);
     }
-    Ok(Chain { joints, tip })
+    let fixed = fixed.total();
+    Ok(Chain { joints, tip, fixed })
 }
 
 /// World `<-` tip of `arm` at `q` (f64 forward kinematics).

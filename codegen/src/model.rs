@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-pub use coopdyn_runtime::model::{Inertia, JointKind, Pose};
+pub use coopdyn_runtime::model::{BaseKind, Inertia, JointKind, Pose};
 
 /// How the object wrench is split between the arms (pair.toml `[distribution]`, SPEC.md §2, §5);
 /// the owned counterpart of `coopdyn_runtime::model::Distribution`.
@@ -45,13 +45,25 @@ pub struct Arm {
     pub urdf: PathBuf,
     pub base_link: String,
     pub tip_link: String,
-    /// World `<-` base_link.
+    /// World `<-` base_link (base `<-` base_link on a moving base, [`Pair::base`]).
     pub base_pose: Pose,
     pub joints: Vec<Joint>,
     /// Last joint frame `<-` tip frame.
     pub tip: Pose,
     /// Tip frame `<-` object CM frame.
     pub grasp: Pose,
+}
+
+/// A moving base (pair.toml `[base]` of kind `free_floating` or `free_flying`, SPEC.md §6).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Base {
+    pub kind: BaseKind,
+    /// The `[base]` body: mass, inertia about its CM (the base frame's origin), base frame.
+    pub body: Inertia,
+    /// The body plus every arm's links fixed to its base_link, lumped, base frame.
+    pub lumped: Inertia,
+    /// World `<-` base at `home`.
+    pub pose: Pose,
 }
 
 /// A pair as read from `robots/<pair>/pair.toml`.
@@ -69,6 +81,8 @@ pub struct Pair {
     pub distribution: Distribution,
     /// Σ N_i joint positions (arm 1's, then arm 2's, …) where the chain closes.
     pub home: Option<Vec<f64>>,
+    /// The moving base; with one, every arm's `base_pose` is `base <- base_link`.
+    pub base: Option<Base>,
     /// The pair.toml path.
     pub config_path: PathBuf,
     /// Every file the model was built from (pair.toml first, then the distinct URDFs), for

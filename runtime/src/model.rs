@@ -64,7 +64,7 @@ pub struct ArmModel {
     /// The URDF base link and tip link names.
     pub base_link: &'static str,
     pub tip_link: &'static str,
-    /// World `<-` base_link.
+    /// World `<-` base_link; on a moving base ([`PairModel::base`]) base body `<-` base_link.
     pub base_pose: Pose,
     /// Actuated joints, root to tip.
     pub joints: &'static [JointModel],
@@ -93,8 +93,48 @@ pub enum Distribution {
     NoSqueeze,
 }
 
+/// How the platform the arms are mounted on moves (pair.toml `[base] kind`, SPEC.md §6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseKind {
+    /// Welded to the world (a pair.toml `kind = "fixed"` is folded into the arms' mounts; the
+    /// moving-base layer also runs a moving pair with its base held still).
+    Fixed,
+    /// Free, no applied wrench (`f_b = 0`): its motion follows from the arms'.
+    FreeFloating,
+    /// Free, driven by an applied wrench `f_b` (thrusters), an input of the dynamics and an
+    /// output of the controller.
+    FreeFlying,
+}
+
+impl BaseKind {
+    /// The pair.toml spelling (`"free_floating"`, ...).
+    pub const fn name(self) -> &'static str {
+        match self {
+            BaseKind::Fixed => "fixed",
+            BaseKind::FreeFloating => "free_floating",
+            BaseKind::FreeFlying => "free_flying",
+        }
+    }
+}
+
+/// The moving platform of a pair with a pair.toml `[base]` of kind `free_floating` or
+/// `free_flying` (SPEC.md §6). The base body frame has its origin at the `[base]` body's CM; the
+/// arms' `base_pose` are `base body <- base_link`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseModel {
+    pub kind: BaseKind,
+    /// The `[base]` body as given: mass and inertia about its CM (`com` is zero), base frame.
+    pub body: Inertia,
+    /// What moves rigidly with the base: the `[base]` body plus every arm's links above its first
+    /// path joint (its base_link and what is fixed to it), lumped, in the base frame (`com` is
+    /// then generally off the origin).
+    pub lumped: Inertia,
+    /// World `<-` base at `home` (pair.toml `[base] pose`): where the simulator starts.
+    pub pose: Pose,
+}
+
 /// The whole set of arms holding one object: the arms (N ≥ 2, in pair.toml order), the object,
-/// gravity.
+/// gravity, and for a moving platform its base.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairModel {
     pub name: &'static str,
@@ -107,4 +147,7 @@ pub struct PairModel {
     pub distribution: Distribution,
     /// Joint positions (arm 1's, then arm 2's, …) where the chain closes, if pair.toml gives one.
     pub home: Option<&'static [f64]>,
+    /// The moving base (`None`: the arms are mounted on the world, `ArmModel::base_pose` is
+    /// `world <- base_link`; `Some`: it is `base body <- base_link`).
+    pub base: Option<BaseModel>,
 }

@@ -23,6 +23,20 @@ impl Lump {
         self.parts.push((inertial.mass, t.xyz, rotated));
     }
 
+    /// Adds a body's mass properties, given in a frame whose pose in the common frame is `frame`.
+    pub fn add_body(&mut self, frame: &Pose, body: &crate::model::Inertia) {
+        let origin = Pose {
+            rot: Pose::IDENTITY.rot,
+            xyz: body.com,
+        };
+        let inertial = Inertial {
+            mass: body.mass,
+            origin,
+            inertia: body.inertia,
+        };
+        self.add(frame, &inertial);
+    }
+
     /// The combined mass, centre of mass and inertia about it (zero for no mass).
     #[allow(clippy::needless_range_loop)]
     pub fn total(&self) -> Inertia {

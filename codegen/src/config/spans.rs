@@ -102,6 +102,12 @@ const OBJECT: &[Key] = &[
     k("inertia", true, Kind::Table(INERTIA)),
 ];
 const DISTRIBUTION: &[Key] = &[k("kind", true, Kind::Value), k("c", false, Kind::Value)];
+const BASE: &[Key] = &[
+    k("kind", true, Kind::Value),
+    k("mass", false, Kind::Value),
+    k("inertia", false, Kind::Table(INERTIA)),
+    k("pose", false, Kind::Table(POSE)),
+];
 
 /// The pair.toml schema (issue 2).
 pub(crate) const TOP: &[Key] = &[
@@ -112,6 +118,7 @@ pub(crate) const TOP: &[Key] = &[
     k("arm", true, Kind::Tables(ARM)),
     k("object", true, Kind::Table(OBJECT)),
     k("distribution", true, Kind::Table(DISTRIBUTION)),
+    k("base", false, Kind::Table(BASE)),
 ];
 
 /// A problem found by the schema walk: byte position, table, key, message, fix.

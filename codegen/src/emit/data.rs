@@ -1,7 +1,7 @@
 //! The frozen model written out as `coopdyn_runtime::model` constants (`MODEL`).
 
 use super::body::literal;
-use crate::model::{Arm, Distribution, Inertia, JointKind, Pair, Pose};
+use crate::model::{Arm, BaseKind, Distribution, Inertia, JointKind, Pair, Pose};
 use proc_macro2::TokenStream;
 use quote::quote;
 
@@ -92,10 +92,25 @@ pub fn pair_model(pair: &Pair, arm_paths: &[TokenStream]) -> TokenStream {
         }
         None => quote!(None),
     };
+    let base = match &pair.base {
+        Some(b) => {
+            let kind = match b.kind {
+                BaseKind::Fixed => quote!(Fixed),
+                BaseKind::FreeFloating => quote!(FreeFloating),
+                BaseKind::FreeFlying => quote!(FreeFlying),
+            };
+            let (body, lumped, pose) = (inertia(&b.body), inertia(&b.lumped), pose(&b.pose));
+            quote!(Some(::coopdyn_runtime::model::BaseModel {
+                kind: ::coopdyn_runtime::model::BaseKind::#kind,
+                body: #body, lumped: #lumped, pose: #pose,
+            }))
+        }
+        None => quote!(None),
+    };
     quote! {
         ::coopdyn_runtime::model::PairModel {
             name: #name, gravity: #g, planar: #planar, arms: &[#(#arm_paths),*],
-            object: #object, distribution: #distribution, home: #home,
+            object: #object, distribution: #distribution, home: #home, base: #base,
         }
     }
 }

@@ -210,6 +210,7 @@ pub const fn pair(
         object,
         distribution: kind(k),
         home: Some(home),
+        base: None,
     }
 }
 

@@ -55,6 +55,7 @@ impl<const K: u8> Pair<6, 3> for G3r<K> {
         object: G3R_OBJECT,
         distribution: kind_n(3, K),
         home: Some(&G3R_HOME),
+        base: None,
     };
     type Arms = (
         Member<G3rA1, 6, 0>,
@@ -84,6 +85,7 @@ impl<const K: u8> Pair<6, 3> for G3s<K> {
         object: G3S_OBJECT,
         distribution: kind_n(3, K),
         home: Some(&G3S_HOME),
+        base: None,
     };
     type Arms = (
         Member<G3sA1, 6, 0>,
@@ -114,6 +116,7 @@ impl<const K: u8> Pair<6, 4> for G4s<K> {
         object: G4S_OBJECT,
         distribution: kind_n(4, K),
         home: Some(&G4S_HOME),
+        base: None,
     };
     type Arms = (
         Member<G4sA1, 6, 0>,
@@ -144,6 +147,7 @@ impl<const K: u8> Pair<3, 3> for G3p<K> {
         object: G3P_OBJECT,
         distribution: kind_n(3, K),
         home: Some(&G3P_HOME),
+        base: None,
     };
     type Arms = (
         Member<G3pA1, 4, 1>,
@@ -174,6 +178,7 @@ impl<const K: u8> Pair<3, 4> for G4p<K> {
         object: G4P_OBJECT,
         distribution: kind_n(4, K),
         home: Some(&G4P_HOME),
+        base: None,
     };
     type Arms = (
         Member<G4pA1, 4, 1>,

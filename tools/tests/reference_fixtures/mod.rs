@@ -223,6 +223,7 @@ pub fn closed_group(
         object,
         distribution,
         home: Some(leak(q_home)),
+        base: None,
     }))
 }
 
@@ -354,6 +355,7 @@ pub fn swain_morris(distribution: Distribution) -> &'static PairModel {
         object: diag_inertia(2.0, [0.0; 3], [0.1, 0.1, 0.5]),
         distribution,
         home: Some(leak(home)),
+        base: None,
     }))
 }
 
