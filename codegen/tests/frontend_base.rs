@@ -43,7 +43,11 @@ fn space_ur5_lumps_both_base_links_into_the_platform() {
     let ixx = 50.0 + 300.0 * zc * zc + 2.0 * (0.008325 + 4.0 * (0.545 - zc).powi(2));
     let iyy = 50.0 + 300.0 * zc * zc + 2.0 * (0.008325 + 4.0 * (0.25 + (0.545 - zc).powi(2)));
     let izz = 50.0 + 2.0 * (0.01125 + 4.0 * 0.25);
-    for (got, want) in [(l.inertia[0][0], ixx), (l.inertia[1][1], iyy), (l.inertia[2][2], izz)] {
+    for (got, want) in [
+        (l.inertia[0][0], ixx),
+        (l.inertia[1][1], iyy),
+        (l.inertia[2][2], izz),
+    ] {
         assert!((got - want).abs() < 1e-12, "{got} vs {want}");
     }
     assert!(l.inertia[0][1].abs() < 1e-12 && l.inertia[1][2].abs() < 1e-12);
@@ -69,7 +73,10 @@ fn fixed_base_is_folded_into_the_mounts() {
         "[base]\nkind = \"fixed\"\npose = { xyz = [1.0, 2.0, 3.0], rpy = [0.0, 0.0, 1.5707963267948966] }",
     );
     let pair = load_pair(&p).expect("loads");
-    assert!(pair.base.is_none(), "a fixed base is an ordinary fixed pair");
+    assert!(
+        pair.base.is_none(),
+        "a fixed base is an ordinary fixed pair"
+    );
     // Arm 1's base_pose (-0.4, 0, 0) turned a quarter turn about z and moved by (1, 2, 3).
     let m = pair.arms[0].base_pose;
     let want = [1.0, 2.0 - 0.4, 3.0];
@@ -84,7 +91,13 @@ fn moving_base_needs_mass_and_inertia() {
     let (_d, p) = straight_with_base("[base]\nkind = \"free_floating\"");
     let e = err(load_pair(&p));
     expect(&e, "pair.toml", "[base]", "needs its mass", "add mass");
-    expect(&e, "pair.toml", "[base]", "needs its inertia", "add inertia");
+    expect(
+        &e,
+        "pair.toml",
+        "[base]",
+        "needs its inertia",
+        "add inertia",
+    );
 }
 
 #[test]
@@ -93,8 +106,20 @@ fn bad_base_values_are_named() {
         "[base]\nkind = \"free_flying\"\nmass = -3.0\ninertia = { ixx = 1.0, iyy = 1.0, izz = 5.0 }",
     );
     let e = err(load_pair(&p));
-    expect(&e, "pair.toml", "[base] key 'mass'", "-3 is not positive", "> 0");
-    expect(&e, "pair.toml", "[base] key 'inertia'", "", "ixx + iyy >= izz");
+    expect(
+        &e,
+        "pair.toml",
+        "[base] key 'mass'",
+        "-3 is not positive",
+        "> 0",
+    );
+    expect(
+        &e,
+        "pair.toml",
+        "[base] key 'inertia'",
+        "",
+        "ixx + iyy >= izz",
+    );
 }
 
 #[test]
@@ -114,7 +139,13 @@ fn base_kind_typo_suggests_the_kind() {
 fn base_key_typo_is_not_a_silent_default() {
     let (_d, p) = straight_with_base("[base]\nkind = \"fixed\"\nposes = { xyz = [1.0, 0.0, 0.0] }");
     let e = err(load_pair(&p));
-    expect(&e, "pair.toml", "[base] key 'poses'", "unknown key", "did you mean 'pose'");
+    expect(
+        &e,
+        "pair.toml",
+        "[base] key 'poses'",
+        "unknown key",
+        "did you mean 'pose'",
+    );
 }
 
 #[test]
