@@ -78,3 +78,45 @@ pub trait Arm<const N: usize> {
         Self::inverse_dynamics(q, qd, qdd)
     }
 }
+
+/// The motion of a moving base in its own frame (SPEC.md §6), what [`FloatingArm`]'s kernels take:
+/// base axes, at the base origin (its CM).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseMotion {
+    /// Angular velocity.
+    pub w: [f64; 3],
+    /// Angular acceleration.
+    pub wd: [f64; 3],
+    /// Classical acceleration of the base origin minus gravity, `v̇ − g`.
+    pub a: [f64; 3],
+}
+
+/// An arm's coupling with its moving base ([`FloatingArm::base_coupling_trig`]), base axes, about
+/// the base origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseCoupling<const N: usize> {
+    /// `H_bq` (6×N): column `k` is the momentum `[p; L]` of the bodies `k..N` per unit `q̇_k`.
+    pub momentum: [[f64; N]; 6],
+    /// First moment `h = m c` of all the arm's moving bodies (mass [`FloatingArm::MOVING_MASS`]).
+    pub first_moment: [f64; 3],
+    /// Their rotational inertia about the base origin.
+    pub inertia: [[f64; 3]; 3],
+}
+
+/// The kernels of an arm on a moving base (generated for pairs with a moving `[base]`): the
+/// arm's [`Arm`] kernels are then in the base body frame, and these add the base's motion.
+pub trait FloatingArm<const N: usize>: Arm<N> {
+    /// Mass of the moving bodies (everything beyond the first joint).
+    const MOVING_MASS: f64;
+    /// Joint torques and the wrench `[f; n]` the base applies to the moving bodies (base axes,
+    /// about the base origin), for the base motion `base` and `(q, q̇, q̈)`; no contact wrench.
+    fn floating_inverse_dynamics_trig(
+        q: &[f64; N],
+        t: &Trig<N>,
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        base: &BaseMotion,
+    ) -> ([f64; N], [f64; 6]);
+    /// The momentum columns `H_bq` and the composite inertia of the moving bodies.
+    fn base_coupling_trig(q: &[f64; N], t: &Trig<N>) -> BaseCoupling<N>;
+}

@@ -1,15 +1,15 @@
 //! Composite-rigid-body algorithm for the joint-space inertia matrix `D(q)` (Featherstone, RBDA
-//! §6.2), in body frames.
+//! §6.2), in body frames; and, on a moving base (SPEC.md §6), the arm's coupling with the base:
+//! the momentum columns `H_bq` and the arm's composite inertia about the base origin.
 
 use super::kinematics::Kinematics;
 use super::spatial::BodyInertia;
 use crate::model::{Arm, JointKind};
 use crate::sym::{Expr, V3, c};
 
-/// `D(q)` (N×N, symmetric; both triangles returned).
-pub fn mass_matrix(arm: &Arm, kin: &Kinematics) -> Vec<Vec<Expr>> {
+/// The composite inertia of the bodies `k..N` in joint `k`'s frame, for every `k`.
+fn composites(arm: &Arm, kin: &Kinematics) -> Vec<BodyInertia> {
     let n = arm.joints.len();
-    let mut d = vec![vec![c(0.0); n]; n];
     let mut composite: Vec<BodyInertia> = arm
         .joints
         .iter()
@@ -22,19 +22,29 @@ pub fn mass_matrix(arm: &Arm, kin: &Kinematics) -> Vec<Vec<Expr>> {
             composite[k] = composite[k].add(&moved);
         }
     }
-    let motion = |j: usize| -> (V3, V3) {
-        let axis = V3::from_f64(arm.joints[j].axis);
-        match arm.joints[j].kind {
-            JointKind::Revolute => (V3::zero(), axis),
-            JointKind::Prismatic => (axis, V3::zero()),
-        }
-    };
+    composite
+}
+
+/// Joint `j`'s motion subspace `(v, ω)` in its own frame.
+fn motion(arm: &Arm, j: usize) -> (V3, V3) {
+    let axis = V3::from_f64(arm.joints[j].axis);
+    match arm.joints[j].kind {
+        JointKind::Revolute => (V3::zero(), axis),
+        JointKind::Prismatic => (axis, V3::zero()),
+    }
+}
+
+/// `D(q)` (N×N, symmetric; both triangles returned).
+pub fn mass_matrix(arm: &Arm, kin: &Kinematics) -> Vec<Vec<Expr>> {
+    let n = arm.joints.len();
+    let mut d = vec![vec![c(0.0); n]; n];
+    let composite = composites(arm, kin);
     let project = |j: usize, f: &V3, m: &V3| -> Expr {
-        let (v, w) = motion(j);
+        let (v, w) = motion(arm, j);
         f.dot(&v) + m.dot(&w)
     };
     for k in 0..n {
-        let (v, w) = motion(k);
+        let (v, w) = motion(arm, k);
         let (mut f, mut m) = composite[k].momentum(&v, &w);
         d[k][k] = project(k, &f, &m);
         for j in (0..k).rev() {
@@ -48,4 +58,36 @@ pub fn mass_matrix(arm: &Arm, kin: &Kinematics) -> Vec<Vec<Expr>> {
         }
     }
     d
+}
+
+/// An arm's coupling with its moving base, in the base frame at the base origin (`kin` =
+/// `kinematics::forward(arm, ..)` with `base_pose` = base `<-` base_link).
+pub struct BaseCoupling {
+    /// `H_bq` column `k` (6 each, `[p; L]`): the momentum of bodies `k..N` per unit `q̇_k`, about
+    /// the base origin, base axes: the base row block of the base + arm inertia (S eq. 2, 4).
+    pub momentum: Vec<[Expr; 6]>,
+    /// The composite inertia of all the arm's moving bodies about the base origin (its `m` is a
+    /// constant): the arm's share of the base block `H_bb`.
+    pub inertia: BodyInertia,
+}
+
+/// [`BaseCoupling`]: the composite inertias of [`mass_matrix`], each momentum taken straight
+/// from joint `k`'s frame to the base, `[R p; R L + o × R p]` with `(R, o)` = base `<-` frame `k`.
+pub fn base_coupling(arm: &Arm, kin: &Kinematics) -> BaseCoupling {
+    let composite = composites(arm, kin);
+    let momentum = (0..arm.joints.len())
+        .map(|k| {
+            let (v, w) = motion(arm, k);
+            let (f, m) = composite[k].momentum(&v, &w);
+            let frame = &kin.frames[k];
+            let fb = frame.rot * f;
+            let mb = frame.rot * m + frame.pos.cross(&fb);
+            [fb.0[0], fb.0[1], fb.0[2], mb.0[0], mb.0[1], mb.0[2]]
+        })
+        .collect();
+    let first = &kin.frames[0];
+    BaseCoupling {
+        momentum,
+        inertia: composite[0].to_parent(&first.rot, &first.pos),
+    }
 }

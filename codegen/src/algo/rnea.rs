@@ -30,12 +30,72 @@ pub fn inverse_dynamics(
     qd: &[Expr],
     qdd: &[Expr],
 ) -> Vec<Expr> {
+    let minus_g = V3::from_f64(gravity.map(|x| -x));
+    let root = RootMotion {
+        w: V3::zero(),
+        wd: V3::zero(),
+        a: kin.base.0.tr_mul(&minus_g),
+    };
+    newton_euler(arm, kin, &root, qd, qdd).0
+}
+
+/// The motion of a chain's root frame (`base_link`), in its own axes: angular velocity `w`,
+/// angular acceleration `wd`, classical acceleration `a` of its origin minus gravity (gravity
+/// enters as an upward acceleration of the root, Featherstone RBDA §5.3).
+#[derive(Clone, Copy, Debug)]
+pub struct RootMotion {
+    pub w: V3,
+    pub wd: V3,
+    pub a: V3,
+}
+
+/// The motion of a moving base, in the base body frame at its origin (SPEC.md §6): the base's
+/// angular velocity `w`, angular acceleration `wd` and the classical acceleration of its origin
+/// minus gravity, `a = v̇_b − g` (all base axes; the runtime rotates the world quantities in).
+pub type BaseMotion = RootMotion;
+
+/// Floating-root inverse dynamics of one arm on a moving base (SPEC.md §6, S eq. 2 and 4): for the
+/// base motion `base` (base axes, [`BaseMotion`]) and `q̇`, `q̈`, the joint torques `τ` and the
+/// wrench `[f; n]` the base applies to the arm's moving links at the base origin, base axes (the
+/// arm's share of the base equation; the links fixed to base_link are part of the base body).
+/// `kin` is `kinematics::forward(arm, ..)` with the arm's `base_pose` = base body `<-` base_link.
+/// The root's motion is the base's carried to base_link: `ω`, `ω̇` rotated, `a + ω̇ × t + ω × (ω
+/// × t)` for the mount offset `t`.
+pub fn floating_inverse_dynamics(
+    arm: &Arm,
+    kin: &Kinematics,
+    base: &BaseMotion,
+    qd: &[Expr],
+    qdd: &[Expr],
+) -> (Vec<Expr>, (V3, V3)) {
+    let (r, t) = &kin.base;
+    let a = base.a + base.wd.cross(t) + base.w.cross(&base.w.cross(t));
+    let root = RootMotion {
+        w: r.tr_mul(&base.w),
+        wd: r.tr_mul(&base.wd),
+        a: r.tr_mul(&a),
+    };
+    let (tau, (f, m)) = newton_euler(arm, kin, &root, qd, qdd);
+    // Joint 1's frame to the base frame: `[R f; R m + p × R f]` with `(R, p)` = base <- frame 1.
+    let first = &kin.frames[0];
+    let fb = first.rot * f;
+    (tau, (fb, first.rot * m + first.pos.cross(&fb)))
+}
+
+/// Recursive Newton–Euler from the root motion `root`: the joint torques and the wrench `[f; m]`
+/// transmitted through the first joint, in joint 1's frame about its origin.
+pub fn newton_euler(
+    arm: &Arm,
+    kin: &Kinematics,
+    root: &RootMotion,
+    qd: &[Expr],
+    qdd: &[Expr],
+) -> (Vec<Expr>, (V3, V3)) {
     let n = arm.joints.len();
     // Outward pass: twist rates in each body's own frame.
-    let minus_g = V3::from_f64(gravity.map(|x| -x));
-    let mut w = V3::zero();
-    let mut wd = V3::zero();
-    let mut a = kin.base.0.tr_mul(&minus_g);
+    let mut w = root.w;
+    let mut wd = root.wd;
+    let mut a = root.a;
     let mut forces = Vec::with_capacity(n);
     let mut axes = Vec::with_capacity(n);
     for k in 0..n {
@@ -84,5 +144,5 @@ pub fn inverse_dynamics(
         };
         child = Some((f, m));
     }
-    tau
+    (tau, child.unwrap_or((V3::zero(), V3::zero())))
 }

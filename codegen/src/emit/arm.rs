@@ -473,6 +473,14 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
         ops.push((w.name, total));
     }
     let mount_fns = mount.fns;
+    let floating = pair
+        .base
+        .as_ref()
+        .map(|_| super::floating::floating_code(arm, index));
+    if let Some(f) = &floating {
+        ops.extend(f.ops.iter().copied());
+    }
+    let floating = floating.map(|f| f.items);
     let module = arm_module(index);
     let model = arm_model(arm);
     let op_names = ops.iter().map(|(k, _)| *k);
@@ -500,6 +508,13 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
             )
         },
     ];
+    let on_base = pair.base.as_ref().map(|_| {
+        " On a moving base (`[base]`) \"world\" in these kernels is the base body frame (the base at the identity pose, at rest, gravity as there); `floating_inverse_dynamics_trig` and `base_coupling_trig` take the base's motion, and the runtime's moving-base layer applies the base pose and twist.".to_string()
+    });
+    let doc: Vec<String> = doc
+        .into_iter()
+        .chain(on_base.into_iter().flat_map(|d| [String::new(), d]))
+        .collect();
     let module = quote! {
         #(#[doc = #doc])*
         pub mod #module {
@@ -512,6 +527,7 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
             pub const OP_COUNTS: &[(&str, usize)] = &[#((#op_names, #op_totals)),*];
             #fns
             #mount_fns
+            #floating
 
             /// This arm's kernels, typed (`coopdyn_runtime::arm::Arm`) and slice-based
             /// (`coopdyn_runtime::kernels::ArmKernels`).

@@ -1,5 +1,6 @@
 //! Emission: one emitter per kernel family (`chain`: the base-frame kernels of each distinct
-//! chain; `arm`: each arm's world-frame kernels on top of them; `closed_chain`: the object;
+//! chain; `arm`: each arm's world-frame kernels on top of them; `floating`: an arm's kernels on a
+//! moving base; `closed_chain`: the object;
 //! `pair`), the straight-line bodies (`body`, `kernel`), model constants (`data`), naming
 //! (`ident`); `generate` formats the whole file.
 
@@ -9,6 +10,7 @@ pub mod chain;
 pub mod closed_chain;
 pub mod data;
 pub mod describe;
+pub mod floating;
 pub mod ident;
 pub mod kernel;
 pub mod pair;

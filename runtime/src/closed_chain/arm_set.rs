@@ -12,7 +12,7 @@
 
 use super::arm_state::{ArmState, TipState};
 use super::bounds::JointBounds;
-use crate::arm::Arm;
+use crate::arm::{Arm, FloatingArm};
 use crate::model::ArmModel;
 use core::marker::PhantomData;
 
@@ -143,6 +143,55 @@ impl<A: Arm<N>, const N: usize, const K: usize, const M: usize> SetArm<M> for Me
     }
 }
 
+/// A per-arm step of the moving-base layer, which calls the arm's [`FloatingArm`] kernels.
+pub trait FloatingVisitor<const M: usize> {
+    /// Called once per arm, in order.
+    fn arm<A: FloatingArm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        state: &ArmState<N, M, K>,
+    );
+}
+
+/// [`FloatingVisitor`], updating the arm's state.
+pub trait FloatingVisitorMut<const M: usize> {
+    /// Called once per arm, in order.
+    fn arm<A: FloatingArm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        state: &mut ArmState<N, M, K>,
+    );
+}
+
+/// A member of an arm set on a moving base (its kernels implement [`FloatingArm`]).
+pub trait FloatingSetArm<const M: usize>: SetArm<M> {
+    /// Call `v` with this arm.
+    fn visit_floating<V: FloatingVisitor<M>>(at: ArmAt, state: &Self::State, v: &mut V);
+    /// Call `v` with this arm, mutably.
+    fn visit_floating_mut<V: FloatingVisitorMut<M>>(at: ArmAt, state: &mut Self::State, v: &mut V);
+}
+
+impl<A: FloatingArm<N>, const N: usize, const K: usize, const M: usize> FloatingSetArm<M>
+    for Member<A, N, K>
+{
+    #[inline(always)]
+    fn visit_floating<V: FloatingVisitor<M>>(at: ArmAt, state: &Self::State, v: &mut V) {
+        v.arm::<A, N, K>(at, state);
+    }
+    #[inline(always)]
+    fn visit_floating_mut<V: FloatingVisitorMut<M>>(at: ArmAt, state: &mut Self::State, v: &mut V) {
+        v.arm::<A, N, K>(at, state);
+    }
+}
+
+/// The arms of a pair on a moving base: every member is a [`FloatingSetArm`].
+pub trait FloatingArmSet<const M: usize, const NA: usize>: ArmSet<M, NA> {
+    /// Call `v` with every arm, in order.
+    fn for_each_floating<V: FloatingVisitor<M>>(states: &Self::States, v: &mut V);
+    /// Call `v` with every arm, in order, mutably.
+    fn for_each_floating_mut<V: FloatingVisitorMut<M>>(states: &mut Self::States, v: &mut V);
+}
+
 /// `NA` arms with task dimension `M`: a tuple of [`SetArm`]s (2 to 12 of them).
 pub trait ArmSet<const M: usize, const NA: usize> {
     /// `Σ N_i`.
@@ -236,6 +285,27 @@ macro_rules! arm_set {
                     at += $arm::JOINTS;
                 )+
                 over
+            }
+        }
+
+        impl<const M: usize, $($arm: FloatingSetArm<M>),+> FloatingArmSet<M, $na> for ($($arm,)+) {
+            #[inline(always)]
+            #[allow(unused_assignments)]
+            fn for_each_floating<V: FloatingVisitor<M>>(states: &Self::States, v: &mut V) {
+                let mut at = ArmAt::FIRST;
+                $(
+                    $arm::visit_floating(at, &states.$i, v);
+                    at = at.next($arm::JOINTS, $arm::REDUNDANT);
+                )+
+            }
+            #[inline(always)]
+            #[allow(unused_assignments)]
+            fn for_each_floating_mut<V: FloatingVisitorMut<M>>(states: &mut Self::States, v: &mut V) {
+                let mut at = ArmAt::FIRST;
+                $(
+                    $arm::visit_floating_mut(at, &mut states.$i, v);
+                    at = at.next($arm::JOINTS, $arm::REDUNDANT);
+                )+
             }
         }
     };

@@ -146,12 +146,27 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// is final after this.
     #[inline(always)]
     pub fn update_factors<A: Arm<N>>(&mut self, q: &[f64; N], qd: &[f64; N], cfg: &Config) {
+        self.update_factors_with::<A>(q, qd, cfg, |_| {});
+    }
+
+    /// [`ArmState::update_factors`] with the tip kinematics rewritten by `place` before anything
+    /// reads them: the moving-base layer takes them from the base frame to the world there
+    /// (`moving_base::BaseFrame::place`). `tip.twist` is then `J q̇` of the rewritten `J`.
+    #[inline(always)]
+    pub fn update_factors_with<A: Arm<N>>(
+        &mut self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        cfg: &Config,
+        place: impl FnOnce(&mut crate::arm::TipKinematics<N>),
+    ) {
         let () = Self::CHECK;
         let st = self;
         st.q = *q;
         st.qd = *qd;
         st.trig = A::trig(q);
-        let kin = A::tip_kinematics_trig(q, &st.trig, qd);
+        let mut kin = A::tip_kinematics_trig(q, &st.trig, qd);
+        place(&mut kin);
         st.tip.p = kin.p;
         st.tip.rot = kin.rot;
         st.j = task_rows(&kin.jacobian);
