@@ -54,6 +54,28 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
         Literal::usize_unsuffixed(total - eps),
         Literal::usize_unsuffixed(eps),
     );
+    // A moving base: the generalised model's sizes (`M + Σ N_i` coordinates, `NR + M`
+    // pseudovelocities) and the moving-base layer's aliases.
+    let moving = pair.base.as_ref().map(|_| {
+        let (ngl, nrgl) = (
+            Literal::usize_unsuffixed(total + m),
+            Literal::usize_unsuffixed(total - eps + m),
+        );
+        quote! {
+            impl ::coopdyn_runtime::closed_chain::moving_base::MovingPair<#ml, #nal> for Kernels {
+                const BASE: ::coopdyn_runtime::model::BaseModel = match MODEL.base {
+                    Some(b) => b,
+                    None => panic!("a moving pair has a base"),
+                };
+                type Generalized = ::coopdyn_runtime::closed_chain::moving_base::MovingMatrices<#ngl, #nrgl, #nel>;
+            }
+
+            /// The moving-base layer of this pair (`MovingChain::tick`, `MovingChain::state`, …).
+            pub type MovingChain = ::coopdyn_runtime::closed_chain::moving_base::MovingChain<Kernels, #ml, #nal>;
+            /// The generalised model of this pair in `[v_b; q̇]` (`MovingMatrices::assemble`).
+            pub type MovingMatrices = ::coopdyn_runtime::closed_chain::moving_base::MovingMatrices<#ngl, #nrgl, #nel>;
+        }
+    });
     let joint_list: Vec<String> = n.iter().map(|d| d.to_string()).collect();
     let cc_doc = format!(
         " The closed-chain layer of this pair (SPEC.md §2–3, §5): {} arms, {} joints, task dimension {m}, {} pseudovelocities, {eps} internal-wrench entries.",
@@ -111,6 +133,8 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
             pub type State = ::coopdyn_runtime::closed_chain::State<Kernels, #ml, #nal>;
             /// The paper-form matrices of this pair (`ClosedChain::matrices`).
             pub type Matrices = ::coopdyn_runtime::closed_chain::Matrices<#ntl, #nrl, #nel>;
+
+            #moving
 
             impl ::coopdyn_runtime::kernels::PairKernels for Kernels {
                 fn model(&self) -> &'static ::coopdyn_runtime::model::PairModel {

@@ -30,6 +30,7 @@ pub mod flat;
 pub mod impedance;
 pub mod linalg;
 pub mod matrices;
+pub mod moving_base;
 pub mod object;
 mod state;
 pub mod status;

@@ -81,9 +81,14 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
     /// in pair.toml order): the tick's state ([`Self::tick_state`]) plus the dense distribution
     /// blocks and their rates, `K_c`, `Λ` and `[−m g; ω × K_c ω]`.
     pub fn state(q: &P::Joints, qd: &P::Joints, cfg: &Config) -> State<P, M, NA> {
+        Self::state_of(Self::tick_state(q, qd, cfg))
+    }
+
+    /// The [`State`] around an already computed tick state (the moving-base layer's, whose tips
+    /// are on the moving base).
+    pub fn state_of(tick: TickState<P, M, NA>) -> State<P, M, NA> {
         let model = &P::MODEL;
         let planar = model.planar;
-        let tick = Self::tick_state(q, qd, cfg);
         let r = tick.object.r.map(Vector3::from);
         let p_o = Vector3::from(tick.object.p_o);
         let rot_o = Matrix3::from_fn(|i, j| tick.object.rot_o[i][j]);

@@ -115,6 +115,31 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
         cfg: &Config,
         ts: &mut TickState<P, M, NA>,
     ) {
+        let (qf, qdf) = (q.as_flat(), qd.as_flat());
+        Self::tick_state_with(
+            q,
+            qd,
+            cfg,
+            ts,
+            &mut UpdateFactors {
+                q: qf,
+                qd: qdf,
+                cfg,
+            },
+        );
+    }
+
+    /// [`Self::tick_state_in`] with the per-arm step `update` (which must run
+    /// [`ArmState::update_factors`] or [`ArmState::update_factors_with`] on every arm): the
+    /// moving-base layer places the tips on the moving base there.
+    #[inline(always)]
+    pub(crate) fn tick_state_with<U: ArmVisitorMut<M>>(
+        q: &P::Joints,
+        qd: &P::Joints,
+        cfg: &Config,
+        ts: &mut TickState<P, M, NA>,
+        update: &mut U,
+    ) {
         let () = Self::CHECK;
         let (q, qd) = (q.as_flat(), qd.as_flat());
         let mut status = Status::OK;
@@ -125,7 +150,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
             status |= Status::JOINT_LIMIT;
         }
         // The null-space rates last (see `ArmState::update_factors`).
-        <P::Arms as ArmSet<M, NA>>::for_each_mut(&mut ts.arms, &mut UpdateFactors { q, qd, cfg });
+        <P::Arms as ArmSet<M, NA>>::for_each_mut(&mut ts.arms, update);
         let object = P::object_kinematics(&<P::Arms as ArmSet<M, NA>>::tips(&ts.arms));
         let closure = ClosureErrors::of::<M, NA>(&object, P::MODEL.planar);
         ts.status = assess::<P, M, NA>(status, &ts.arms, &closure, cfg);

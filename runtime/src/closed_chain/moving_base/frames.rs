@@ -31,7 +31,10 @@ impl<const M: usize> BaseState<M> {
 
     /// Every entry finite.
     pub fn is_finite(&self) -> bool {
-        self.p.iter().chain(self.rot.iter().flatten()).all(|x| x.is_finite())
+        self.p
+            .iter()
+            .chain(self.rot.iter().flatten())
+            .all(|x| x.is_finite())
             && self.twist.iter().all(|x| x.is_finite())
     }
 }
@@ -119,7 +122,25 @@ impl BaseFrame {
     pub fn twist_at<const M: usize>(&self, p: &[f64; 3]) -> SVector<f64, M> {
         let d = Vector3::from(*p) - self.p;
         let v = self.v + self.w.cross(&d);
-        restrict_vec(&Vector6::new(v[0], v[1], v[2], self.w[0], self.w[1], self.w[2]))
+        restrict_vec(&Vector6::new(
+            v[0], v[1], v[2], self.w[0], self.w[1], self.w[2],
+        ))
+    }
+
+    /// `X_i x = [x_v + x_ω × (p − p_b); x_ω]` for a base twist or classical acceleration `x`
+    /// (task coordinates): what the base's motion alone gives point `p`, without the
+    /// velocity-product terms.
+    #[inline(always)]
+    pub fn transport_apply<const M: usize>(
+        &self,
+        p: &[f64; 3],
+        x: &SVector<f64, M>,
+    ) -> SVector<f64, M> {
+        let t = expand_vec(x);
+        let d = Vector3::from(*p) - self.p;
+        let w = Vector3::new(t[3], t[4], t[5]);
+        let v = Vector3::new(t[0], t[1], t[2]) + w.cross(&d);
+        restrict_vec(&Vector6::new(v[0], v[1], v[2], w[0], w[1], w[2]))
     }
 
     /// `X_i` (M×M, task coordinates of `[[I, −S(p − p_b)], [0, I]]`): tip twist = `X_i v_b + J_i q̇_i`.
@@ -129,17 +150,32 @@ impl BaseFrame {
         SMatrix::from_fn(|i, j| {
             let (a, b) = (task_index::<M>(i), task_index::<M>(j));
             let id = if a == b { 1.0 } else { 0.0 };
-            if a < 3 && b >= 3 { -s[(a, b - 3)] } else if (a < 3) == (b < 3) { id } else { 0.0 }
+            if a < 3 && b >= 3 {
+                -s[(a, b - 3)]
+            } else if (a < 3) == (b < 3) {
+                id
+            } else {
+                0.0
+            }
         })
     }
 
     /// `X_iᵀ f = [f; n + (p − p_b) × f]`: a wrench about point `p` as one about the base CM.
     #[inline(always)]
-    pub fn wrench_to_base<const M: usize>(&self, p: &[f64; 3], f: &SVector<f64, M>) -> SVector<f64, M> {
+    pub fn wrench_to_base<const M: usize>(
+        &self,
+        p: &[f64; 3],
+        f: &SVector<f64, M>,
+    ) -> SVector<f64, M> {
         let w = expand_vec(f);
-        let (force, n) = (Vector3::new(w[0], w[1], w[2]), Vector3::new(w[3], w[4], w[5]));
+        let (force, n) = (
+            Vector3::new(w[0], w[1], w[2]),
+            Vector3::new(w[3], w[4], w[5]),
+        );
         let n = n + (Vector3::from(*p) - self.p).cross(&force);
-        restrict_vec(&Vector6::new(force[0], force[1], force[2], n[0], n[1], n[2]))
+        restrict_vec(&Vector6::new(
+            force[0], force[1], force[2], n[0], n[1], n[2],
+        ))
     }
 
     /// The base motion the floating kernels take, for a classical base acceleration `acc`
