@@ -1,7 +1,7 @@
 //! `coopdyn eval --pair NAME`: the inspection interface tools outside Rust cross-check against.
 
 use coopdyn_runtime::kernels::ArmKernels;
-use coopdyn_tools::registry::PairEntry;
+use coopdyn_tools::registry::{BaseInputs, PairEntry};
 use serde_json::{Map, Value, json};
 use std::io::Read;
 
@@ -66,6 +66,67 @@ fn optional(
     }
 }
 
+/// Reads `key` as `rows` lists of `cols` finite numbers, flattened row by row.
+fn matrix(
+    state: &Value,
+    index: usize,
+    key: &str,
+    rows: usize,
+    cols: usize,
+) -> Result<Vec<f64>, String> {
+    let shape = format!("state {index}: \"{key}\" must be {rows} rows of {cols} numbers");
+    let v = state.get(key).ok_or_else(|| {
+        format!("state {index}: missing \"{key}\" ({rows} rows of {cols} numbers)")
+    })?;
+    let arr = v
+        .as_array()
+        .filter(|a| a.len() == rows)
+        .ok_or(shape.clone())?;
+    let mut out = Vec::with_capacity(rows * cols);
+    for (r, row) in arr.iter().enumerate() {
+        let row = row
+            .as_array()
+            .filter(|a| a.len() == cols)
+            .ok_or(shape.clone())?;
+        for (c, x) in row.iter().enumerate() {
+            out.push(x.as_f64().filter(|f| f.is_finite()).ok_or_else(|| {
+                format!("state {index}: \"{key}\"[{r}][{c}] is not a finite number")
+            })?);
+        }
+    }
+    Ok(out)
+}
+
+/// The keys of a pair on a moving base.
+const BASE_KEYS: [&str; 5] = ["base_p", "base_R", "base_v", "f_b", "base_acc_d"];
+
+/// The base's state and commands of a state, for a pair on a moving base (`None` for a fixed
+/// pair, whose states must not have base keys).
+fn base_inputs(
+    cc: &dyn PairEntry,
+    state: &Value,
+    index: usize,
+) -> Result<Option<BaseInputs>, String> {
+    let m = cc.task_dim();
+    if cc.base_kind().is_none() {
+        if let Some(k) = BASE_KEYS.iter().find(|k| state.get(**k).is_some()) {
+            return Err(format!(
+                "state {index}: \"{k}\": pair {} has a fixed base (no [base] table, or kind \"fixed\"); the base keys {} are only for pairs with a moving base",
+                cc.kernels().name(),
+                BASE_KEYS.join(", ")
+            ));
+        }
+        return Ok(None);
+    }
+    Ok(Some(BaseInputs {
+        p: vector(state, index, "base_p", 3)?,
+        rot: matrix(state, index, "base_R", 3, 3)?,
+        v: vector(state, index, "base_v", m)?,
+        f_b: optional(state, index, "f_b", m)?,
+        acc_d: optional(state, index, "base_acc_d", m)?,
+    }))
+}
+
 /// The closed-chain keys of one state: `r`, `L`, `Psi`, `M`, `Phi`, `A`, `Gamma`, `Upsilon`, `D`,
 /// `nu`, De Pascali's `G`, `Abar`, `bbar`; `control_tau` when the state has `nu_dot` and `eps`;
 /// `fd_qdd`, `fd_eps` when it has `tau`. With N arms and task dimension M, `eps` has M(N − 1)
@@ -83,10 +144,39 @@ fn closed_chain_values(
     let nu_dot = optional(state, index, "nu_dot", total - eps_len)?;
     let eps = optional(state, index, "eps", eps_len)?;
     let tau = optional(state, index, "tau", total)?;
-    let e = cc
-        .evaluate(q, qd, nu_dot.as_deref(), eps.as_deref(), tau.as_deref())
-        .map_err(|e| format!("state {index}: {e}"))?;
     let mut out = Map::new();
+    let e = match base_inputs(cc, state, index)? {
+        None => cc
+            .evaluate(q, qd, nu_dot.as_deref(), eps.as_deref(), tau.as_deref())
+            .map_err(|e| format!("state {index}: {e}"))?,
+        Some(base) => {
+            let mv = cc
+                .evaluate_moving(
+                    q,
+                    qd,
+                    &base,
+                    nu_dot.as_deref(),
+                    eps.as_deref(),
+                    tau.as_deref(),
+                )
+                .map_err(|e| format!("state {index}: {e}"))?;
+            if let Some(a) = mv.fd_base_acc {
+                out.insert("fd_base_acc".into(), json!(a));
+            }
+            if let Some(f) = mv.control_f_b {
+                out.insert("control_f_b".into(), json!(f));
+            }
+            let world: Vec<Value> = mv
+                .arms
+                .iter()
+                .map(|a| {
+                    json!({"tip_p": a.tip_p, "tip_R": rows(&a.tip_r, 3), "J": a.j, "Jdot_qd": a.jdot_qd, "C": a.c})
+                })
+                .collect();
+            out.insert("arms_world".into(), Value::Array(world));
+            mv.chain
+        }
+    };
     for (k, v) in [
         ("r", json!(e.r)),
         ("L", json!(e.l)),
@@ -141,8 +231,20 @@ fn closed_chain_values(
 }
 
 /// The keys a state may have.
-const STATE_KEYS: [&str; 8] = [
-    "q", "qd", "nu_dot", "eps", "tau", "h_sigma", "h_x", "h_int_d",
+const STATE_KEYS: [&str; 13] = [
+    "q",
+    "qd",
+    "nu_dot",
+    "eps",
+    "tau",
+    "h_sigma",
+    "h_x",
+    "h_int_d",
+    "base_p",
+    "base_R",
+    "base_v",
+    "f_b",
+    "base_acc_d",
 ];
 
 /// Unknown keys are errors (a typo such as `"tua"` must not silently drop an output).
@@ -220,6 +322,14 @@ pub fn evaluate(cc: &dyn PairEntry, input: &str) -> Result<String, String> {
             at += n;
         }
         let mut entry = closed_chain_values(cc, s, i, &q, &qd)?;
+        // On a moving base the arms' tip pose, J, J̇q̇ and C are the world's at the base state.
+        if let Some(Value::Array(world)) = entry.remove("arms_world") {
+            for (arm, w) in arm_out.iter_mut().zip(world) {
+                if let (Value::Object(a), Value::Object(w)) = (arm, w) {
+                    a.extend(w);
+                }
+            }
+        }
         entry.insert("arms".into(), Value::Array(arm_out));
         let entry = Value::Object(entry);
         let mut path = String::new();

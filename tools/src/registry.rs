@@ -6,7 +6,10 @@
 //! Everything behind the trait is monomorphised per pair: the only dynamic dispatch is the one
 //! call that starts an evaluation, a timing run or a simulation.
 
+pub mod moving;
 pub mod timing;
+
+pub use moving::{ArmWorld, BaseInputs, MovingEntry, MovingEval};
 
 use crate::dense::{self, DePascali, rows};
 use crate::reference::ClosedState;
@@ -78,6 +81,29 @@ pub trait PairEntry: SimDyn {
         eps: Option<&[f64]>,
         tau: Option<&[f64]>,
     ) -> Result<ClosedChainEval, String>;
+    /// The pair's base kind when it has a moving `[base]` (then [`Self::evaluate_moving`] is
+    /// its `eval`), `None` for a fixed pair.
+    fn base_kind(&self) -> Option<coopdyn_runtime::model::BaseKind> {
+        None
+    }
+    /// [`Self::evaluate`] for a pair on a moving base, at the base state `base` (SPEC.md §6):
+    /// also `fd_base_acc` with `tau` (and `f_b`, free-flying), `control_f_b` (free-flying, with
+    /// `base_acc_d`), and every arm's world tip pose, `J`, `J̇q̇` and bias rows. A fixed pair
+    /// accepts no base keys (the error says so).
+    fn evaluate_moving(
+        &self,
+        _q: &[f64],
+        _qd: &[f64],
+        _base: &BaseInputs,
+        _nu_dot: Option<&[f64]>,
+        _eps: Option<&[f64]>,
+        _tau: Option<&[f64]>,
+    ) -> Result<MovingEval, String> {
+        Err(format!(
+            "pair {} has a fixed base: \"base_p\", \"base_R\", \"base_v\", \"f_b\" and \"base_acc_d\" are only for pairs with a moving [base]",
+            self.kernels().model().name
+        ))
+    }
     /// De Pascali's quantities at `(q, q̇)` with the end effectors' inertias `M_i = Λ_i(q_i)`, in
     /// P's conventions (flat lists of `M` entries per end effector): with `h_sigma`, the internal
     /// wrenches `h^int` of P eq. 23a; with `h_x` and `h_int_d`, the allocator's term `h_w` of
@@ -133,7 +159,7 @@ pub(crate) fn flat<V: Flat>(name: &str, v: &[f64]) -> Result<V, String> {
     Ok(V::from_fn(|i| v[i]))
 }
 
-fn finite(name: &str, v: &[f64]) -> Result<(), String> {
+pub(crate) fn finite(name: &str, v: &[f64]) -> Result<(), String> {
     match v.iter().position(|x| !x.is_finite()) {
         Some(k) => Err(format!("\"{name}\"[{k}] is not a finite number")),
         None => Ok(()),

@@ -76,6 +76,17 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
             pub type MovingMatrices = ::coopdyn_runtime::closed_chain::moving_base::MovingMatrices<#ngl, #nrgl, #nel>;
         }
     });
+    let (entry_ty, entry_new) = if pair.base.is_some() {
+        (
+            quote!(::coopdyn_tools::registry::MovingEntry<Kernels, #ml, #nal>),
+            quote!(::coopdyn_tools::registry::MovingEntry::new),
+        )
+    } else {
+        (
+            quote!(::coopdyn_tools::registry::Entry<Kernels, #ml, #nal>),
+            quote!(::coopdyn_tools::registry::Entry::new),
+        )
+    };
     let joint_list: Vec<String> = n.iter().map(|d| d.to_string()).collect();
     let cc_doc = format!(
         " The closed-chain layer of this pair (SPEC.md §2–3, §5): {} arms, {} joints, task dimension {m}, {} pseudovelocities, {eps} internal-wrench entries.",
@@ -150,7 +161,7 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
 
             /// This pair's registry entry (`std` only): eval, timing, simulation.
             #[cfg(feature = "std")]
-            pub static ENTRY: ::coopdyn_tools::registry::Entry<Kernels, #ml, #nal> = ::coopdyn_tools::registry::Entry::new(&Kernels);
+            pub static ENTRY: #entry_ty = #entry_new(&Kernels);
 
             /// The closed-loop simulator of this pair (`coopdyn_tools::sim`, `std` only): RK4 on
             /// the closed-chain forward dynamics with closure projection.
