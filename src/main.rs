@@ -60,7 +60,8 @@ enum Command {
         /// end-effector set-up unless a pair is given).
         #[arg(long)]
         pair: Option<String>,
-        /// lift_translate_rotate, hold, decoupling, circle (planar pairs), or depascali_bar.
+        /// lift_translate_rotate, hold, decoupling, circle and egeland_sagli (planar pairs), or
+        /// depascali_bar.
         #[arg(long, default_value = "lift_translate_rotate")]
         scenario: String,
         /// The output folder.
@@ -75,6 +76,10 @@ enum Command {
         /// Standard deviation of white joint-torque noise (N m), seeded.
         #[arg(long, default_value_t = 0.0)]
         torque_noise: f64,
+        /// For a pair with a moving [base]: run it welded, floating or thruster-driven
+        /// (default: its pair.toml kind).
+        #[arg(long, value_parser = ["fixed", "free_floating", "free_flying"])]
+        base: Option<String>,
     },
     /// Generate the kernels of one pair as a standalone no_std crate.
     Gen {
@@ -121,9 +126,11 @@ fn main() -> ExitCode {
             mass_factor,
             inertia_factor,
             torque_noise,
+            base,
         }) => cli::simulate::run(
             pair.as_deref(),
             &scenario,
+            base.as_deref(),
             &out,
             &cli::simulate::PlantOptions {
                 mass_factor,

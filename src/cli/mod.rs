@@ -6,6 +6,7 @@ pub mod de_pascali;
 pub mod demo;
 pub mod eval;
 pub mod gen_crate;
+pub mod moving_report;
 pub mod pairs;
 pub mod plots;
 pub mod scenario;

@@ -9,11 +9,12 @@ pub fn find_sim(name: &str) -> Result<&'static dyn SimDyn, String> {
 }
 
 /// Scenario names `coopdyn simulate` accepts.
-pub const NAMES: [&str; 5] = [
+pub const NAMES: [&str; 6] = [
     "lift_translate_rotate",
     "hold",
     "decoupling",
     "circle",
+    "egeland_sagli",
     "depascali_bar",
 ];
 
@@ -47,6 +48,15 @@ pub fn circle() -> Scenario {
     sc
 }
 
+/// Swain–Morris augmented Egeland–Sagli (SPEC.md §4): Kp = 16, Kd = 10, 1 ms, 6 s (the step of
+/// 0.2 m in y at 4 s), ε_d = 0.
+pub fn egeland_sagli() -> Scenario {
+    let mut sc = Scenario::new("egeland_sagli", PathKind::EgelandSagli, 6.0);
+    sc.kp = 16.0;
+    sc.kd = 10.0;
+    sc
+}
+
 /// The decoupling experiment's base scenario for a pair: its main trajectory under the
 /// continuous-time control law (re-evaluated at every RK4 stage, where U eq. 68–69 hold exactly),
 /// ε_d = 0 (the experiment sets the load).
@@ -70,6 +80,10 @@ pub fn by_name(name: &str, planar: bool) -> Result<Scenario, String> {
         "hold" => Ok(hold()),
         "circle" if planar => Ok(circle()),
         "circle" => Err("the circle scenario is for planar pairs (SPEC.md §4)".into()),
+        "egeland_sagli" if planar => Ok(egeland_sagli()),
+        "egeland_sagli" => {
+            Err("the egeland_sagli scenario is for planar pairs (SPEC.md §4)".into())
+        }
         _ => Err(format!(
             "unknown scenario '{name}' (scenarios: {})",
             NAMES.join(", ")

@@ -1,11 +1,13 @@
 //! `coopdyn simulate --pair NAME --scenario NAME --out DIR`: run a scenario on a bundled pair in
 //! the closed-loop simulator, print a summary, write a CSV and PNG figures.
 
+use super::moving_report::{moving_summary_lines, write_moving};
 use super::print_line;
 use super::scenario::{self, DECOUPLING_LOAD};
 use super::scenario_report::{
     summarize, summary_lines, write_csv, write_decoupling_figure, write_figures,
 };
+use coopdyn_runtime::model::BaseKind;
 use coopdyn_tools::sim::ControlHold;
 use coopdyn_tools::sim::run::{Decoupling, Record, Scenario, SimDyn, decoupling};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -134,14 +136,68 @@ fn check_plant(p: &PlantOptions) -> Result<(), String> {
     Ok(())
 }
 
+/// A run on a moving base (`--base`, or a pair with a moving `[base]`): its summary, CSVs and
+/// figures.
+fn moving(sim: &dyn SimDyn, sc: &Scenario, base: Option<&str>, out: &Path) -> Result<(), String> {
+    let kind = match base {
+        None => None,
+        Some("fixed") => Some(BaseKind::Fixed),
+        Some("free_floating") => Some(BaseKind::FreeFloating),
+        Some("free_flying") => Some(BaseKind::FreeFlying),
+        Some(other) => {
+            return Err(format!(
+                "--base {other}: expected fixed, free_floating or free_flying"
+            ));
+        }
+    };
+    let pb = progress_bar(&sc.name);
+    let rec = sim.run_moving(sc, kind, &mut |f| pb.set_position((f * 1000.0) as u64));
+    pb.finish();
+    let rec = rec?;
+    for line in moving_summary_lines(&rec) {
+        print_line(&line)?;
+    }
+    let stem = format!("{}_{}", sc.name, rec.base_kind);
+    let files = write_moving(&rec, out, &stem)?;
+    print_line(&format!(
+        "  wrote {} files ({} CSV, {} figures) to {}",
+        files.len(),
+        2,
+        files.len() - 2,
+        out.display()
+    ))
+}
+
 /// `coopdyn simulate`.
 pub fn run(
     pair: Option<&str>,
     scenario_name: &str,
+    base: Option<&str>,
     out: &Path,
     plant: &PlantOptions,
 ) -> Result<(), String> {
     check_plant(plant)?;
+    let nominal =
+        plant.mass_factor == 1.0 && plant.inertia_factor == 1.0 && plant.torque_noise == 0.0;
+    let moving_pair = pair
+        .map(scenario::find_sim)
+        .transpose()?
+        .is_some_and(|s| s.model().base.is_some());
+    if base.is_some() || moving_pair {
+        let sim =
+            scenario::find_sim(pair.ok_or("--base needs --pair (a pair with a moving [base])")?)?;
+        if !nominal {
+            return Err("a moving-base run uses the nominal plant (no --mass-factor, --inertia-factor or --torque-noise)".into());
+        }
+        if matches!(scenario_name, "decoupling" | "depascali_bar") {
+            return Err(format!(
+                "--base: the {scenario_name} experiment runs on a fixed base"
+            ));
+        }
+        let sc = scenario::by_name(scenario_name, sim.model().planar)?;
+        create_dir(out)?;
+        return moving(sim, &sc, base, out);
+    }
     if scenario_name == super::de_pascali::NAME {
         if plant.mass_factor != 1.0 || plant.inertia_factor != 1.0 || plant.torque_noise != 0.0 {
             return Err(format!(

@@ -85,7 +85,7 @@ pub(crate) struct ObjectAt<'a, const M: usize> {
 }
 
 /// `[p_d − p; log(R_d R_oᵀ)]` restricted to the task coordinates.
-fn pose_error_at<const M: usize>(
+pub(crate) fn pose_error_at<const M: usize>(
     p_o: &Vector3<f64>,
     rot_o: &nalgebra::Matrix3<f64>,
     reference: &ObjectReference<M>,

@@ -6,6 +6,7 @@ use super::{ClosedChainEval, Entry, FormationEval, PairEntry, TimedPart, finite,
 use crate::dense::{self, DePascali, rows};
 use crate::reference::ClosedState;
 use crate::sim::de_pascali::{DpRecord, DpScenario};
+use crate::sim::moving_run::MovingRecord;
 use crate::sim::run::{Record, Scenario, SimDyn};
 use coopdyn_runtime::arm::FloatingArm;
 use coopdyn_runtime::closed_chain::arm_set::{ArmAt, FloatingArmSet, FloatingVisitor};
@@ -272,13 +273,25 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> SimDyn for MovingEnt
         P::MODEL_REF
     }
     fn run(&self, sc: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Record, String> {
-        self.fixed.run(sc, progress)
+        self.run_moving(sc, None, progress).map(|r| r.record)
     }
     fn run_de_pascali(&self, sc: &DpScenario, gains: &ImpedanceGains) -> Result<DpRecord, String> {
         self.fixed.run_de_pascali(sc, gains)
     }
     fn run_de_pascali_decoupled(&self, sc: &DpScenario) -> Result<(f64, DpRecord), String> {
         self.fixed.run_de_pascali_decoupled(sc)
+    }
+    fn run_moving(
+        &self,
+        sc: &Scenario,
+        kind: Option<BaseKind>,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<MovingRecord, String> {
+        crate::sim::moving_run::run_moving_scenario::<P, M, NA>(
+            sc,
+            kind.unwrap_or(P::BASE.kind),
+            progress,
+        )
     }
 }
 

@@ -13,6 +13,8 @@
 //! which U eq. 68–69 hold exactly.
 
 pub mod de_pascali;
+pub mod moving;
+pub mod moving_run;
 pub mod plant;
 pub mod projection;
 pub mod run;

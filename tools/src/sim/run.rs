@@ -26,6 +26,10 @@ pub enum PathKind {
     /// Swain–Morris circle (SPEC.md §4; planar pairs only): centre (0, −1.5), r = 0.2 m,
     /// orientation 0.1 sin(πt) rad, ξ = π.
     Circle,
+    /// Swain–Morris augmented Egeland–Sagli (SPEC.md §4; planar pairs only): arm 1's tip at
+    /// `(0.5 + 0.1 t, h + 0.05 sin 2πt)`, its last link at `−π − 0.2 sin 2πt`, `h` stepping from
+    /// −√3 to −√3 + 0.2 m at t = 4 s; the object 0.5 m beyond the tip.
+    EgelandSagli,
 }
 
 /// A scenario, independent of the pair's sizes (task vectors are spatial `[f; n]` / `[x; θ]`
@@ -151,23 +155,23 @@ pub struct Record {
     pub status_union: u64,
 }
 
-fn spatial<const M: usize>(v: &SVector<f64, M>) -> [f64; 6] {
+pub(crate) fn spatial<const M: usize>(v: &SVector<f64, M>) -> [f64; 6] {
     let e = expand_vec::<M>(v);
     core::array::from_fn(|i| e[i])
 }
 
 /// The blocks of an `ε`-sized vector as spatial 6-vectors.
-fn spatial_blocks<const M: usize>(v: &[f64]) -> Vec<[f64; 6]> {
+pub(crate) fn spatial_blocks<const M: usize>(v: &[f64]) -> Vec<[f64; 6]> {
     v.chunks(M)
         .map(|b| spatial::<M>(&SVector::from_fn(|i, _| b.get(i).copied().unwrap_or(0.0))))
         .collect()
 }
 
-fn arr3(v: &Vector3<f64>) -> [f64; 3] {
+pub(crate) fn arr3(v: &Vector3<f64>) -> [f64; 3] {
     [v[0], v[1], v[2]]
 }
 
-fn exp_rv(v: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn exp_rv(v: &Vector3<f64>) -> Matrix3<f64> {
     let n = v.norm();
     if n > 0.0 {
         super::trajectory::axis_angle(&(v / n), n)
@@ -215,6 +219,21 @@ pub fn scenario_path(sc: &Scenario, p_h: &Vector3<f64>, r_h: &Matrix3<f64>, plan
             };
             count = 3;
         }
+        PathKind::EgelandSagli => {
+            let h0 = -(3.0f64.sqrt());
+            return Path::EgelandSagli {
+                x0: 0.5,
+                vx: 0.1,
+                a: 0.05,
+                r: 0.2,
+                xi: 2.0 * core::f64::consts::PI,
+                h: [h0, h0 + 0.2],
+                t_switch: 4.0,
+                l_e: 0.5,
+                r0,
+                z: p0[2],
+            };
+        }
         PathKind::Circle => {
             return Path::Circle {
                 centre: [0.0, -1.5],
@@ -259,6 +278,17 @@ pub fn scenario_load(sc: &Scenario, u_world: &[Vector3<f64>], r_h: &Matrix3<f64>
     }
 }
 
+/// The Swain–Morris paths are for planar pairs.
+pub(crate) fn check_path(sc: &Scenario, planar: bool) -> Result<(), String> {
+    match sc.path {
+        PathKind::Circle | PathKind::EgelandSagli if !planar => Err(format!(
+            "the {} scenario is for planar pairs (SPEC.md §4)",
+            sc.name
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Run `sc` on the pair from its home at rest; `progress` gets the completed fraction now and
 /// then. Stops with an error when the tick or the plant reports a fatal status.
 pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
@@ -278,9 +308,7 @@ pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
             home.len()
         ));
     }
-    if sc.path == PathKind::Circle && !model.planar {
-        return Err("the circle scenario is for planar pairs (SPEC.md §4)".into());
-    }
+    check_path(sc, model.planar)?;
     if !(sc.dt > 0.0 && sc.duration >= 0.0) {
         return Err("the scenario needs dt > 0 and a duration ≥ 0".into());
     }
@@ -417,6 +445,19 @@ pub trait SimDyn: Sync {
         &self,
         sc: &super::de_pascali::DpScenario,
     ) -> Result<(f64, super::de_pascali::DpRecord), String>;
+    /// [`super::moving_run::run_moving_scenario`] on a pair with a moving base, the base moving
+    /// as `kind` (`None`: the pair.toml's kind). A fixed pair refuses.
+    fn run_moving(
+        &self,
+        _sc: &Scenario,
+        _kind: Option<coopdyn_runtime::model::BaseKind>,
+        _progress: &mut dyn FnMut(f64),
+    ) -> Result<super::moving_run::MovingRecord, String> {
+        Err(format!(
+            "pair {} has no moving base (a [base] table of kind free_floating or free_flying): --base does not apply",
+            self.model().name
+        ))
+    }
 }
 
 /// Result of the decoupling experiment (U §7, eq. 68–69).

@@ -101,6 +101,32 @@ pub enum Path {
         /// Height of the plane (z, m).
         z: f64,
     },
+    /// Swain–Morris's augmented Egeland–Sagli trajectory (SPEC.md §4), planar: arm 1's tip at
+    /// `(x0 + 0.1 t, h + a sin ξt)` with its last link at `γ = −π − r sin ξt`, `h = h1` up to
+    /// `t_switch` and `h2` after (a step); the object's CM is `l_e` along the last link beyond
+    /// the tip, `p = tip + l_e (cos γ, sin γ)`, its orientation `γ + π` (relative to `r0`).
+    EgelandSagli {
+        /// Tip x at t = 0 (m).
+        x0: f64,
+        /// Tip x rate (m/s).
+        vx: f64,
+        /// Tip y amplitude `a` (m).
+        a: f64,
+        /// Orientation amplitude `r` (rad).
+        r: f64,
+        /// `ξ` (rad/s).
+        xi: f64,
+        /// `h` before and after the step (m).
+        h: [f64; 2],
+        /// Time of the step (s).
+        t_switch: f64,
+        /// Tip → object CM along the last link (m).
+        l_e: f64,
+        /// Orientation at `γ = −π`.
+        r0: [[f64; 3]; 3],
+        /// Height of the plane (z, m).
+        z: f64,
+    },
 }
 
 /// Position, orientation, twist `[v; ω]` and acceleration `[a; α]` (spatial, world).
@@ -183,6 +209,41 @@ impl Path {
                     rot,
                     twist: Vector6::new(-r * xi * s, r * xi * c, 0.0, 0.0, 0.0, r1 * xi * c),
                     accel: Vector6::new(-r * x2 * c, -r * x2 * s, 0.0, 0.0, 0.0, -r1 * x2 * s),
+                }
+            }
+            Path::EgelandSagli {
+                x0,
+                vx,
+                a,
+                r,
+                xi,
+                h,
+                t_switch,
+                l_e,
+                r0,
+                z,
+            } => {
+                let (s, c) = (libm::sin(xi * t), libm::cos(xi * t));
+                let x2 = xi * xi;
+                let hy = if t <= *t_switch { h[0] } else { h[1] };
+                let theta = -r * s;
+                let (th_d, th_dd) = (-r * xi * c, r * x2 * s);
+                // γ = θ − π: cos γ = −cos θ, sin γ = −sin θ.
+                let (cg, sg) = (-libm::cos(theta), -libm::sin(theta));
+                let p = Vector3::new(x0 + vx * t + l_e * cg, hy + a * s + l_e * sg, *z);
+                let v = Vector3::new(vx - l_e * sg * th_d, a * xi * c + l_e * cg * th_d, 0.0);
+                let acc = Vector3::new(
+                    -l_e * (cg * th_d * th_d + sg * th_dd),
+                    -a * x2 * s + l_e * (-sg * th_d * th_d + cg * th_dd),
+                    0.0,
+                );
+                let rot = axis_angle(&Vector3::z(), theta)
+                    * coopdyn_runtime::closed_chain::linalg::mat3(r0);
+                PathSample {
+                    p,
+                    rot,
+                    twist: Vector6::new(v[0], v[1], 0.0, 0.0, 0.0, th_d),
+                    accel: Vector6::new(acc[0], acc[1], 0.0, 0.0, 0.0, th_dd),
                 }
             }
         }

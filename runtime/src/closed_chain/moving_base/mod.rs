@@ -29,11 +29,13 @@ mod control;
 pub mod frames;
 mod matrices;
 mod state;
+mod tracking;
 
 pub use control::MovingControl;
 pub use frames::{BaseFrame, BaseState, OriginInertia};
 pub use matrices::{GeneralizedMatrices, MovingMatrices};
 pub use state::{MovingState, MovingTickState};
+pub use tracking::BaseCommand;
 
 use super::arm_set::FloatingArmSet;
 use super::{ClosedChain, Pair};
