@@ -16,6 +16,13 @@
 //! origin, wrenches `[f; n]` about the tip origin, `C` = Coriolis + centrifugal + gravity,
 //! `J̇q̇` = classical acceleration of the tip origin at `q̈ = 0`.
 //!
+//! Pairs on a moving base (SPEC.md §6, a `[base]` table) have their own module,
+//! [`moving_base`]: the base + arms tree with the base body as floating root (Featherstone's
+//! spatial RNEA and CRBA), the tips' kinematics on the moving base, momentum, and the closed
+//! chain's forward dynamics and inverse-dynamics control (fixed, free-floating, free-flying) as
+//! single square systems built from the tree, the object and the acceleration-level closure. It
+//! is independent of the runtime's moving-base layer, which is tested against it.
+//!
 //! Every function checks the lengths of its inputs and returns a [`ReferenceError`] instead of
 //! panicking.
 
@@ -26,6 +33,7 @@ pub mod distribution;
 pub mod jacobian;
 pub mod kinematics;
 pub mod kkt;
+pub mod moving_base;
 pub mod rnea;
 pub mod util;
 
