@@ -237,6 +237,9 @@ pub fn moving_summary_lines(rec: &MovingRecord) -> Vec<String> {
                 .hypot(b.interaction[2])
         })
         .fold(0.0f64, f64::max);
+    if let Some(why) = &rec.stopped {
+        lines.push(format!("  STOPPED EARLY at {why}"));
+    }
     lines.push(format!(
         "  base {}: max |force of the arms on the base| {max_interaction:.3e} N, momentum change max |dP| {lin:.3e} N s, |dL| {ang:.3e} N m s, max |R_bᵀR_b − I| {:.1e}",
         rec.base_kind, rec.rotation_drift

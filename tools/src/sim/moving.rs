@@ -154,7 +154,19 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingSimulator<P, M
         // arms exert on it.
         let motion = s.base.motion(&base_acc, &P::MODEL.gravity);
         let body = OriginInertia::from_model(&P::BASE.lumped).wrench(&motion);
-        let interaction = s.base.wrench_to_world::<M>(&body) - f_b;
+        // Welded: the weld applies the base rows of the generalised model at ζ̈ = [0; q̈].
+        let applied_b = if self.kind == BaseKind::Fixed {
+            SVector::<f64, M>::from_fn(|r, _| {
+                (0..v.d.cols).map(|c| v.d.at(r, c) * zdd[c]).sum::<f64>()
+                    + v.c[r]
+                    + v.hm_qd[r]
+                    + v.hv[r]
+                    + (0..v.a.rows).map(|e| v.a.at(e, r) * eps.at(e)).sum::<f64>()
+            })
+        } else {
+            *f_b
+        };
+        let interaction = s.base.wrench_to_world::<M>(&body) - applied_b;
         // Momentum: the tree's about the base CM (H's base rows times ζ), moved to the world
         // origin, plus the object's.
         let (h, _) = model.tree();

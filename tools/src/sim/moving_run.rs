@@ -46,6 +46,9 @@ pub struct MovingRecord {
     pub base: Vec<BaseSample>,
     /// `max |R_bᵀR_b − I|∞` over the run.
     pub rotation_drift: f64,
+    /// Why the run stopped before the scenario's end (a fatal tick or plant status, e.g. an arm
+    /// stretched into a singularity; the samples up to there are kept), `None` when it ran through.
+    pub stopped: Option<String>,
 }
 
 impl MovingRecord {
@@ -66,7 +69,8 @@ impl MovingRecord {
 }
 
 /// Run `sc` on moving pair `P` with its base moving as `kind`, from the home pose with the base
-/// at `[base] pose`, at rest. Stops with an error on a fatal tick or plant status.
+/// at `[base] pose`, at rest. A fatal tick or plant status ends the run early
+/// ([`MovingRecord::stopped`]).
 pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
     sc: &Scenario,
     kind: BaseKind,
@@ -145,6 +149,7 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
         base_kind: kind.name().into(),
         base: Vec::with_capacity(n_steps + 1),
         rotation_drift: 0.0,
+        stopped: None,
     };
     let dt = sc.dt;
     for k in 0..=n_steps {
@@ -218,13 +223,16 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
         rec.record.status_union |= rep.control_status.bits();
         rec.rotation_drift = rec.rotation_drift.max(sim.rotation_drift());
         if rep.control_status.is_fatal() || rep.plant_status.is_fatal() {
-            return Err(format!(
-                "t = {t:.3} s: tick status {}, plant status {}",
-                rep.control_status, rep.plant_status
+            let b = rec.base.last().map(|b| (b.p, b.rot)).unwrap_or_default();
+            rec.stopped = Some(format!(
+                "t = {t:.3} s: tick status {}, plant status {} (base at {:.4?} m, turned {:.4?} rad)",
+                rep.control_status, rep.plant_status, b.0, b.1
             ));
+            break;
         }
         if rep.projection.failed {
-            return Err(format!("t = {t:.3} s: the closure projection failed"));
+            rec.stopped = Some(format!("t = {t:.3} s: the closure projection failed"));
+            break;
         }
         if k % 100 == 0 {
             progress(k as f64 / n_steps.max(1) as f64);

@@ -27,8 +27,9 @@ pub enum PathKind {
     /// orientation 0.1 sin(πt) rad, ξ = π.
     Circle,
     /// Swain–Morris augmented Egeland–Sagli (SPEC.md §4; planar pairs only): arm 1's tip at
-    /// `(0.5 + 0.1 t, h + 0.05 sin 2πt)`, its last link at `−π − 0.2 sin 2πt`, `h` stepping from
-    /// −√3 to −√3 + 0.2 m at t = 4 s; the object 0.5 m beyond the tip.
+    /// `(0.5 + 0.1 t, h + 0.05 sin 2πt)`, its last link at `−π − r sin 2πt`, `h` stepping from
+    /// −√3 to −√3 + 0.2 m at t = 4 s; the object 0.5 m beyond the tip. `r` = 0.05 rad, not the
+    /// paper's 0.2 (which leaves the arms' workspace, see `scenario_path`).
     EgelandSagli,
 }
 
@@ -220,12 +221,16 @@ pub fn scenario_path(sc: &Scenario, p_h: &Vector3<f64>, r_h: &Matrix3<f64>, plan
             count = 3;
         }
         PathKind::EgelandSagli => {
+            // The paper's orientation amplitude r = 0.2 rad takes the path out of the arms' reach
+            // (with 1 m links arm 1's wrist would have to be 2.22 m from its base at t ≈ 0.6 s and
+            // 3.75 s; it stretches into its straight-elbow singularity at 0.54 s in simulation):
+            // r = 0.05 rad keeps every wrist within 1.92 m (README, "Moving bases").
             let h0 = -(3.0f64.sqrt());
             return Path::EgelandSagli {
                 x0: 0.5,
                 vx: 0.1,
                 a: 0.05,
-                r: 0.2,
+                r: 0.05,
                 xi: 2.0 * core::f64::consts::PI,
                 h: [h0, h0 + 0.2],
                 t_switch: 4.0,
