@@ -239,6 +239,11 @@ fn non_finite_tracking_inputs_are_fatal_and_leave_the_integrator<
         variants.push((reference, gains, e, 1e-3, "eps_meas (last entry)"));
         variants.push((reference, gains, meas, bad, "dt"));
     }
+    // The anti-windup limit may be infinite (no clamp) but not NaN (it used to reach `f64::clamp`
+    // with unordered bounds, which panics).
+    let mut g = gains;
+    g.eps_integral_limit = f64::NAN;
+    variants.push((reference, g, meas, 1e-3, "eps_integral_limit"));
     for (r, g, e, dt, what) in variants {
         let mut tau = filled::<P::Joints>(3.0);
         let st = Cc::<P, M, NA>::track_tick(

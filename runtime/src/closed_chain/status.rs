@@ -44,6 +44,13 @@ impl Status {
     /// efforts count as unlimited). With [`Config::saturate_effort`] the torque written is clamped
     /// to `±effort`; without it the unclamped torque is written.
     pub const EFFORT_LIMIT: Status = Status(1 << 8);
+    /// An argument could not be used: a null or misaligned pointer, or an out-of-range enum
+    /// value, passed through the C ABI (`coopdyn-capi`; the Rust API's types rule these out).
+    /// Raised together with [`Status::FATAL`]; nothing was computed.
+    pub const INVALID_ARGUMENT: Status = Status(1 << 9);
+    /// A panic was caught at the C ABI boundary (`coopdyn-capi`): a bug in coopdyn, never an
+    /// expected outcome. Raised together with [`Status::FATAL`].
+    pub const INTERNAL_ERROR: Status = Status(1 << 10);
 
     /// Arm `i`'s (0-based) Jacobian is singular (zero pivot / no null vector). Arms beyond
     /// [`MAX_FLAGGED_ARMS`] share the last arm's flag.
@@ -91,15 +98,20 @@ impl Status {
     pub const fn union(self, other: Status) -> Status {
         Status(self.0 | other.0)
     }
-    /// Raw bits: the chain's flags in bits 0–8 (the constants above), arm `i`'s `singular` in bit
+    /// Raw bits: the chain's flags in bits 0–10 (the constants above), arm `i`'s `singular` in bit
     /// 16 + i and `ill_conditioned` in bit 40 + i.
     pub const fn bits(self) -> u64 {
         self.0
     }
+    /// The status with these raw bits (the inverse of [`Status::bits`]; bits without a flag are
+    /// kept and ignored by [`Status::names`]).
+    pub const fn from_bits(bits: u64) -> Status {
+        Status(bits)
+    }
     /// Names of the set flags, for logs: `non_finite_input`, then every arm's `armK_singular`,
     /// every arm's `armK_ill_conditioned` (K 1-based), then the other chain flags.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        const CHAIN: [(u32, &str); 8] = [
+        const CHAIN: [(u32, &str); 10] = [
             (1, "damped"),
             (2, "closure_position"),
             (3, "closure_velocity"),
@@ -108,6 +120,8 @@ impl Status {
             (6, "fatal"),
             (7, "joint_limit"),
             (8, "effort_limit"),
+            (9, "invalid_argument"),
+            (10, "internal_error"),
         ];
         let first = core::iter::once((0, "non_finite_input"));
         let singular = SINGULAR_NAMES
@@ -244,7 +258,9 @@ mod tests {
             | Status::NON_FINITE_OUTPUT
             | Status::FATAL
             | Status::JOINT_LIMIT
-            | Status::EFFORT_LIMIT;
+            | Status::EFFORT_LIMIT
+            | Status::INVALID_ARGUMENT
+            | Status::INTERNAL_ERROR;
         assert_eq!(
             names(all),
             [
@@ -261,6 +277,8 @@ mod tests {
                 "fatal",
                 "joint_limit",
                 "effort_limit",
+                "invalid_argument",
+                "internal_error",
             ]
         );
         assert_eq!(Status::OK.to_string(), "ok");
@@ -301,7 +319,9 @@ mod tests {
             | Status::NON_FINITE_OUTPUT
             | Status::FATAL
             | Status::JOINT_LIMIT
-            | Status::EFFORT_LIMIT;
+            | Status::EFFORT_LIMIT
+            | Status::INVALID_ARGUMENT
+            | Status::INTERNAL_ERROR;
         assert!(!seen.intersects(chain));
         assert!(!chain.any_arm_singular() && !chain.any_arm_ill_conditioned());
     }

@@ -40,7 +40,8 @@ pub struct Gains<const M: usize> {
     /// Integral gains on `ε_d − ε_measured` per task axis, the same for every block of `ε` (one
     /// block per arm after the first; 0 disables).
     pub ki_eps: SVector<f64, M>,
-    /// Anti-windup: each integrator entry is clamped to `±eps_integral_limit`.
+    /// Anti-windup: each integrator entry is clamped to `±eps_integral_limit` (infinite: no clamp;
+    /// NaN counts as a non-finite input).
     pub eps_integral_limit: f64,
 }
 
@@ -199,7 +200,8 @@ pub(crate) fn reference_finite<const M: usize>(reference: &ObjectReference<M>) -
     ])
 }
 
-/// All tracking inputs (reference, desired and measured `ε`, gains, `dt`) are finite.
+/// All tracking inputs (reference, desired and measured `ε`, gains, `dt`) are finite; the
+/// anti-windup limit may be infinite (no clamp) but not NaN (`clamp` needs ordered bounds).
 pub(crate) fn inputs_finite<E: Flat, const M: usize>(
     reference: &ObjectReference<M>,
     eps_desired: &E,
@@ -208,7 +210,8 @@ pub(crate) fn inputs_finite<E: Flat, const M: usize>(
     dt: f64,
 ) -> bool {
     let measured = eps_measured.map_or(&[][..], |e| e.as_flat());
-    reference_finite(reference)
+    !gains.eps_integral_limit.is_nan()
+        && reference_finite(reference)
         && all_finite(&[
             eps_desired.as_flat(),
             measured,
