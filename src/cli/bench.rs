@@ -68,15 +68,35 @@ pub fn ns_per_call(
     part: TimedPart,
     states: &[ClosedState],
 ) -> Result<f64, String> {
+    ns_per_call_of(|n| cc.time_part(part, states, n))
+}
+
+/// [`ns_per_call`] of any timed run: `time(n)` is the wall time of `n` calls.
+pub fn ns_per_call_of(
+    mut time: impl FnMut(u64) -> Result<std::time::Duration, String>,
+) -> Result<f64, String> {
     let probe_n = 2_000u64;
-    let probe = cc.time_part(part, states, probe_n)?.as_secs_f64() / probe_n as f64;
+    let probe = time(probe_n)?.as_secs_f64() / probe_n as f64;
     let n = ((0.005 / probe.max(1e-9)) as u64).clamp(probe_n, 5_000_000);
     let mut best = f64::INFINITY;
     for _ in 0..15 {
-        let d = cc.time_part(part, states, n)?;
+        let d = time(n)?;
         best = best.min(d.as_secs_f64() * 1e9 / n as f64);
     }
     Ok(best)
+}
+
+/// The full tick through the C ABI (`coopdyn_<pair>_track_tick`, called through its pointer) and
+/// the Rust tick on the same compact ring, ns per call each ([`ns_per_call_of`]); `None` when
+/// the pair has no C ABI in this build.
+pub fn c_tick_ns(name: &str, states: &[ClosedState]) -> Result<Option<(f64, f64)>, String> {
+    use coopdyn_capi::bench::{Via, find};
+    let Some(time) = find(name) else {
+        return Ok(None);
+    };
+    let c = ns_per_call_of(|n| time(states, n, Via::C))?;
+    let rust = ns_per_call_of(|n| time(states, n, Via::Rust))?;
+    Ok(Some((c, rust)))
 }
 
 /// The generator's operation count of `kernel` for arm `arm` (None for non-generated parts).
@@ -141,6 +161,19 @@ pub fn run(name: &str, opts: &Options) -> Result<(), String> {
     for part in TimedPart::PAIR_PARTS {
         let t = ns_per_call(cc, part, &states)?;
         print_line(&format!("{:<30} {:>10.1} ns", part.name(), t))?;
+    }
+    if let Some((c, rust)) = c_tick_ns(name, &states)? {
+        print_line("")?;
+        print_line(&format!(
+            "# track_tick through the C ABI (coopdyn_{name}_track_tick via its pointer) and in \
+             Rust, same inputs (mean of a batch, best of 15)"
+        ))?;
+        print_line(&format!("{:<30} {c:>10.1} ns", "track_tick (C ABI)"))?;
+        print_line(&format!(
+            "{:<30} {rust:>10.1} ns",
+            "track_tick (Rust, same ring)"
+        ))?;
+        print_line(&format!("{:<30} {:>10.3}", "C / Rust", c / rust))?;
     }
     Ok(())
 }

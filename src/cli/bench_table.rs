@@ -3,7 +3,7 @@
 //! of the Pinocchio baseline run in the same sitting (`--pinocchio PAIR=FILE`, see
 //! `scripts/bench_table.sh`).
 
-use super::bench::{Latency, Options, SEED, ns_per_call, ops};
+use super::bench::{Latency, Options, SEED, c_tick_ns, ns_per_call, ops};
 use super::print_line;
 use coopdyn_tools::registry::{ArmKernel, TimedPart, closed_state_ring};
 use std::collections::BTreeMap;
@@ -127,13 +127,22 @@ pub fn run(
         .collect::<Result<Vec<_>, _>>()?;
     // The full tick of every pair in interleaved rounds, best per pair: a shared machine's speed
     // drifts over seconds, and the pairs' ticks are compared with each other.
+    // The C ABI's tick (and the Rust tick on its compact ring) in the same rounds.
     let mut best_tick = vec![f64::INFINITY; order.len()];
+    let mut best_c: Vec<Option<(f64, f64)>> = vec![None; order.len()];
     for _ in 0..TICK_ROUNDS {
         for (i, cc) in order.iter().enumerate() {
             best_tick[i] = best_tick[i].min(ns_per_call(*cc, TimedPart::TrackTick, &rings[i])?);
+            if let Some((c, rust)) = c_tick_ns(cc.model().name, &rings[i])? {
+                let (bc, br) = best_c[i].unwrap_or((f64::INFINITY, f64::INFINITY));
+                best_c[i] = Some((bc.min(c), br.min(rust)));
+            }
         }
     }
-    for ((cc, states), &best) in order.into_iter().zip(&rings).zip(&best_tick) {
+    let mut c_ratios = Vec::new();
+    for (((cc, states), &best), &c_tick) in
+        order.into_iter().zip(&rings).zip(&best_tick).zip(&best_c)
+    {
         let pair = cc.kernels();
         let name = cc.model().name;
         let base = baselines.get(name);
@@ -249,12 +258,26 @@ pub fn run(
                 ratio(tt, paper, Some(9.0))
             ))?;
         }
+        if let Some((c, rust)) = c_tick {
+            print_line(&format!(
+                "| full tick through the C ABI (`coopdyn_{name}_track_tick`, called through its pointer) | – | {c:.1} | | {:.3}× the Rust tick on the same inputs ({rust:.1} ns) |",
+                c / rust
+            ))?;
+            c_ratios.push(format!("{name} {:.3}×", c / rust));
+        }
         let lat = Latency::of(&cc.bench_tick(states, opts.iterations.max(1))?);
         print_line(&format!(
             "| full tick latency p50 / p99 / max over {} ticks (one clock reading each) | – | {:.0} / {:.0} / {:.0} | | |",
             opts.iterations, lat.p50, lat.p99, lat.max
         ))?;
         ticks.push((name.to_string(), tt));
+    }
+    if !c_ratios.is_empty() {
+        print_line("")?;
+        print_line(&format!(
+            "Full tick through the C ABI relative to the Rust tick (same inputs, same rounds): {}.",
+            c_ratios.join(", ")
+        ))?;
     }
     if let Some(&(_, six)) = ticks.iter().find(|(n, _)| n == "ur5_pair") {
         print_line("")?;

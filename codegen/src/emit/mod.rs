@@ -2,7 +2,7 @@
 //! chain; `arm`: each arm's world-frame kernels on top of them; `floating`: an arm's kernels on a
 //! moving base; `closed_chain`: the object;
 //! `pair`), the straight-line bodies (`body`, `kernel`), model constants (`data`), naming
-//! (`ident`); `generate` formats the whole file.
+//! (`ident`), the compile-time list of pairs (`pair_list`); `generate` formats the whole file.
 
 pub mod arm;
 pub mod body;
@@ -14,6 +14,7 @@ pub mod floating;
 pub mod ident;
 pub mod kernel;
 pub mod pair;
+pub mod pair_list;
 
 use crate::model::Pair;
 use crate::sym::OpCount;
@@ -40,8 +41,9 @@ pub struct Generated {
     pub ops: Vec<(String, usize, &'static str, OpCount)>,
 }
 
-/// Emits every pair as a module plus `PAIRS`, the registry of all of them (`std`), formatted with
-/// prettyplease. Byte-identical output for identical input.
+/// Emits every pair as a module plus `for_each_pair!` (the pairs as a compile-time list) and
+/// `PAIRS`, the registry of all of them (`std`), formatted with prettyplease. Byte-identical
+/// output for identical input.
 pub fn generate(pairs: &[Pair]) -> Generated {
     let mut items = proc_macro2::TokenStream::new();
     let mut ops = Vec::new();
@@ -56,8 +58,10 @@ pub fn generate(pairs: &[Pair]) -> Generated {
         );
         names.push(ident::snake(&pair.name));
     }
+    let list = pair_list::for_each_pair_macro(pairs);
     let file = quote! {
         #items
+        #list
         /// The registry: every compiled-in pair's entry, in the order they were selected (`std`
         /// only). Everything a pair has — model, kernels, eval, timing, simulation — is found
         /// from its entry.
