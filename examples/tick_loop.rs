@@ -2,9 +2,12 @@
 //! (`scripts/tick_instructions.sh` runs it under callgrind twice and prints instructions per tick:
 //! deterministic, unlike wall time on a shared machine).
 //!
-//! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS` (environment:
-//! `STATES`, closure-consistent states cycled through, default 64; `SEED`, default 7; `PART`,
-//! `track_tick` (default), `tick` or `impedance_tick`).
+//! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS [VIA]`
+//! (environment: `STATES`, closure-consistent states cycled through, default 64; `SEED`, default
+//! 7; `PART`, `track_tick` (default), `tick` or `impedance_tick`). `VIA` is `registry` (default:
+//! the registry's timed `PART`), `c` (`coopdyn_<pair>_track_tick` through its pointer, the C ABI)
+//! or `rust` (`ClosedChain::track_tick` on the C run's ring), so that callgrind can count the C
+//! ABI's cost per tick (`c` and `rust` time `track_tick` whatever `PART` says).
 
 use coopdyn_tools::registry::{TimedPart, closed_state_ring};
 
@@ -48,7 +51,16 @@ fn main() {
         Ok("tick") => TimedPart::Tick,
         _ => TimedPart::TrackTick,
     };
-    match cc.time_part(part, &states, ticks) {
+    use coopdyn_capi::bench::Via;
+    let timed = match args.next().as_deref() {
+        None | Some("registry") => cc.time_part(part, &states, ticks),
+        Some(via @ ("c" | "rust")) => match coopdyn_capi::bench::find(&name) {
+            Some(time) => time(&states, ticks, if via == "c" { Via::C } else { Via::Rust }),
+            None => Err(format!("pair `{name}` has no C ABI in this build")),
+        },
+        Some(other) => Err(format!("VIA must be registry, c or rust, not `{other}`")),
+    };
+    match timed {
         Ok(d) => println!("{name}: {ticks} ticks in {:.3} ms", d.as_secs_f64() * 1e3),
         Err(e) => {
             eprintln!("error: {e}");

@@ -87,15 +87,22 @@ pub fn ns_per_call_of(
 }
 
 /// The full tick through the C ABI (`coopdyn_<pair>_track_tick`, called through its pointer) and
-/// the Rust tick on the same compact ring, ns per call each ([`ns_per_call_of`]); `None` when
-/// the pair has no C ABI in this build.
+/// the Rust tick on the same compact ring, ns per call each: batches of ~5 ms as
+/// [`ns_per_call_of`], alternating C and Rust, best of 15 each (so that a shared machine's drift
+/// hits both alike); `None` when the pair has no C ABI in this build.
 pub fn c_tick_ns(name: &str, states: &[ClosedState]) -> Result<Option<(f64, f64)>, String> {
     use coopdyn_capi::bench::{Via, find};
     let Some(time) = find(name) else {
         return Ok(None);
     };
-    let c = ns_per_call_of(|n| time(states, n, Via::C))?;
-    let rust = ns_per_call_of(|n| time(states, n, Via::Rust))?;
+    let probe_n = 2_000u64;
+    let probe = time(states, probe_n, Via::C)?.as_secs_f64() / probe_n as f64;
+    let n = ((0.005 / probe.max(1e-9)) as u64).clamp(probe_n, 5_000_000);
+    let (mut c, mut rust) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..15 {
+        c = c.min(time(states, n, Via::C)?.as_secs_f64() * 1e9 / n as f64);
+        rust = rust.min(time(states, n, Via::Rust)?.as_secs_f64() * 1e9 / n as f64);
+    }
     Ok(Some((c, rust)))
 }
 
