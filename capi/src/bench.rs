@@ -126,9 +126,12 @@ pub fn time_track_tick<P: Pair<M, NA>, const M: usize, const NA: usize, const E:
 /// ticks via C or Rust on the ring made from the states.
 pub type TimeFn = fn(&[ClosedState], u64, Via) -> Result<Duration, String>;
 
-/// The timing function of pair `name`, if compiled in.
+/// The timing function of pair `name`, if compiled in with a C ABI (a fixed base).
 pub fn find(name: &str) -> Option<TimeFn> {
     macro_rules! entry {
+        // No C ABI on a moving base (see `c_abi_pair!`).
+        (pair: $pair:ident, task_dim: $m:literal, arms: $na:literal, joints: $nj:literal,
+         nu: $nu:literal, eps: $e:literal, base: moving, $($rest:tt)*) => {};
         (pair: $pair:ident, $($rest:tt)*) => {
             if name == stringify!($pair) {
                 return Some(crate::$pair::time_track_tick);

@@ -1,5 +1,5 @@
-//! The C ABI of coopdyn: `extern "C"` functions for every pair `coopdyn-generated` was compiled
-//! with — the tracking tick, the plain tick, the object's pose and twist, the closed-chain forward
+//! The C ABI of coopdyn: `extern "C"` functions for every fixed-base pair `coopdyn-generated` was
+//! compiled with (pairs on a moving base are left out until their closed-chain tick exists) — the tracking tick, the plain tick, the object's pose and twist, the closed-chain forward
 //! dynamics and each arm's world-frame kernels (tip pose, `J`, `J̇q̇`, `D`, `C`, inverse dynamics)
 //! — on plain `double` arrays of fixed, documented lengths and `#[repr(C)]` structs (config,
 //! reference, gains, the caller-owned tracking state), plus the status as bits and as text.
@@ -57,6 +57,10 @@ pub struct PairAbi {
 #[macro_export]
 #[doc(hidden)]
 macro_rules! c_abi_pair {
+    // A pair on a moving base (pair.toml `[base]` free_floating / free_flying) gets no C ABI
+    // yet: its closed-chain tick (the base's motion in the object dynamics) is not implemented,
+    // and the fixed-base `ClosedChain` its `Kernels` also implement would ignore the base. Its
+    // per-arm floating kernels have no C form yet either.
     (
         pair: $pair:ident,
         task_dim: $m:literal,
@@ -64,6 +68,17 @@ macro_rules! c_abi_pair {
         joints: $nj:literal,
         nu: $nu:literal,
         eps: $e:literal,
+        base: moving,
+        arm: [$($arm:ident $n:literal),*]
+    ) => {};
+    (
+        pair: $pair:ident,
+        task_dim: $m:literal,
+        arms: $na:literal,
+        joints: $nj:literal,
+        nu: $nu:literal,
+        eps: $e:literal,
+        base: fixed,
         arm: [$($arm:ident $n:literal),*]
     ) => {
         #[doc = concat!("The C ABI of pair `", stringify!($pair), "` (`coopdyn_", stringify!($pair), "_*`).")]
@@ -317,6 +332,9 @@ coopdyn_generated::for_each_pair!(c_abi_pair);
 pub fn pairs() -> Vec<&'static PairAbi> {
     let mut out: Vec<&'static PairAbi> = Vec::new();
     macro_rules! push {
+        // The pairs `c_abi_pair!` leaves out (a moving base) have no `ABI`.
+        (pair: $pair:ident, task_dim: $m:literal, arms: $na:literal, joints: $nj:literal,
+         nu: $nu:literal, eps: $e:literal, base: moving, $($rest:tt)*) => {};
         (pair: $pair:ident, $($rest:tt)*) => {
             out.push(&$pair::ABI);
         };

@@ -3,7 +3,8 @@
 //! torques, statuses, integrators and per-arm kernel outputs on closure-consistent states; null,
 //! misaligned and out-of-range arguments reported, never dereferenced, the safe torque still
 //! written; outputs that overlap inputs; inputs the Rust tick flags (NaN anti-windup limit) give
-//! a status, not a panic.
+//! a status, not a panic; hostile inputs (NaN, ±∞, ±1e308, subnormals in every field) never make
+//! a function panic (no INTERNAL_ERROR).
 
 use coopdyn_capi::types;
 use coopdyn_runtime::arm::Arm;
@@ -115,6 +116,7 @@ struct ArmFns {
 }
 
 macro_rules! pair_test {
+    // A pair on a moving base has no C ABI (see `coopdyn_capi::c_abi_pair!`).
     (
         pair: $pair:ident,
         task_dim: $m:literal,
@@ -122,6 +124,17 @@ macro_rules! pair_test {
         joints: $nj:literal,
         nu: $nu:literal,
         eps: $e:literal,
+        base: moving,
+        arm: [$($arm:ident $n:literal),*]
+    ) => {};
+    (
+        pair: $pair:ident,
+        task_dim: $m:literal,
+        arms: $na:literal,
+        joints: $nj:literal,
+        nu: $nu:literal,
+        eps: $e:literal,
+        base: fixed,
         arm: [$($arm:ident $n:literal),*]
     ) => {
         #[test]
@@ -295,8 +308,128 @@ macro_rules! pair_test {
             }
             assert_eq!(c::input_hash(), g::INPUT_HASH);
             assert_eq!(c::ABI.joints, <<P as coopdyn_runtime::closed_chain::Pair<$m, $na>>::Joints as Flat>::LEN);
+
+            // Hostile inputs: every function, on states, references, gains, integrators and
+            // configs whose entries are drawn from NaN, ±∞, ±1e308, subnormals, zeros and the
+            // ring's own values, never panics (a caught panic would be INTERNAL_ERROR).
+            let mut h = Hostile { state: 0x5EED_0000 ^ $nj as u64, one_in: 1 };
+            for trial in 0..400 {
+                // From most entries hostile to one in a few hundred (past the finiteness checks).
+                h.one_in = [1, 4, 40, 400][trial % 4];
+                let s = &ring[trial % ring.len()];
+                let q: [f64; $nj] = core::array::from_fn(|i| h.pick(s.q[i]));
+                let qd: [f64; $nj] = core::array::from_fn(|i| h.pick(s.qd[i]));
+                let ed: [f64; $e] = core::array::from_fn(|i| h.pick(s.eps_d[i]));
+                let em: [f64; $e] = core::array::from_fn(|i| h.pick(s.eps_meas[i]));
+                let tp: [f64; $nu] = core::array::from_fn(|i| h.pick(s.tau_p[i]));
+                let r0 = types::Reference::from_rust(&s.reference);
+                let r = types::Reference::<$m> {
+                    p: r0.p.map(|v| h.pick(v)),
+                    rot: r0.rot.map(|row| row.map(|v| h.pick(v))),
+                    twist: r0.twist.map(|v| h.pick(v)),
+                    accel: r0.accel.map(|v| h.pick(v)),
+                };
+                let g = types::Gains::<$m> {
+                    kp: cgains.kp.map(|v| h.pick(v)),
+                    kd: cgains.kd.map(|v| h.pick(v)),
+                    k_null: h.pick(cgains.k_null),
+                    ki_eps: cgains.ki_eps.map(|v| h.pick(v)),
+                    eps_integral_limit: h.pick(1.0),
+                };
+                let cf = types::Config {
+                    cond_threshold: h.pick(ccfg.cond_threshold),
+                    damping: h.pick(0.0),
+                    closure_pos_tol: h.pick(ccfg.closure_pos_tol),
+                    closure_rot_tol: h.pick(ccfg.closure_rot_tol),
+                    closure_vel_tol: h.pick(ccfg.closure_vel_tol),
+                    closure_fatal: (h.next() % 2) as u8,
+                    safe_output: (h.next() % 2) as u8,
+                    saturate_effort: (h.next() % 2) as u8,
+                };
+                let mut ts = c::TrackingState { eps_integral: core::array::from_fn(|_| h.pick(0.0)) };
+                let dt = h.pick(1e-3);
+                let mut tau = [0.0; $nj];
+                let (mut p, mut rot, mut tw) = ([0.0; 3], [0.0; 9], [0.0; $m]);
+                let (mut qdd, mut eps) = ([0.0; $nj], [0.0; $e]);
+                // SAFETY (every block): live locals of the pair's lengths.
+                let statuses = unsafe {
+                    [
+                        c::track_tick(q.as_ptr(), qd.as_ptr(), &r, ed.as_ptr(), em.as_ptr(), &g, dt,
+                            &mut ts, &cf, tau.as_mut_ptr()),
+                        c::track_tick(q.as_ptr(), qd.as_ptr(), &r, ed.as_ptr(), null, &g, dt,
+                            &mut ts, &cf, tau.as_mut_ptr()),
+                        c::tick(q.as_ptr(), qd.as_ptr(), tp.as_ptr(), ed.as_ptr(), &cf, tau.as_mut_ptr()),
+                        c::object(q.as_ptr(), qd.as_ptr(), &cf, p.as_mut_ptr(), rot.as_mut_ptr(), tw.as_mut_ptr()),
+                        c::forward_dynamics(q.as_ptr(), qd.as_ptr(), tau.as_ptr(), &cf, qdd.as_mut_ptr(), eps.as_mut_ptr()),
+                    ]
+                };
+                for (f, st) in statuses.into_iter().enumerate() {
+                    assert_eq!(st & Status::INTERNAL_ERROR.bits(), 0, "trial {trial}, function {f}: {st:x}");
+                }
+                let mut off = 0;
+                $(
+                    {
+                        let aq: [f64; $n] = core::array::from_fn(|i| q[off + i]);
+                        let aqd: [f64; $n] = core::array::from_fn(|i| qd[off + i]);
+                        let (mut p, mut rot, mut j, mut a) = ([0.0; 3], [0.0; 9], [0.0; 6 * $n], [0.0; 6]);
+                        let (mut d, mut b, mut t) = ([0.0; $n * $n], [0.0; $n], [0.0; $n]);
+                        // SAFETY (every call): live locals of the arm's lengths.
+                        let statuses = unsafe {
+                            [
+                                c::$arm::tip_pose(aq.as_ptr(), p.as_mut_ptr(), rot.as_mut_ptr()),
+                                c::$arm::jacobian(aq.as_ptr(), j.as_mut_ptr()),
+                                c::$arm::jacobian_dot_qd(aq.as_ptr(), aqd.as_ptr(), a.as_mut_ptr()),
+                                c::$arm::tip_kinematics(aq.as_ptr(), aqd.as_ptr(), p.as_mut_ptr(),
+                                    rot.as_mut_ptr(), j.as_mut_ptr(), a.as_mut_ptr()),
+                                c::$arm::mass_matrix(aq.as_ptr(), d.as_mut_ptr()),
+                                c::$arm::bias(aq.as_ptr(), aqd.as_ptr(), b.as_mut_ptr()),
+                                c::$arm::inverse_dynamics(aq.as_ptr(), aqd.as_ptr(), aqd.as_ptr(), t.as_mut_ptr()),
+                            ]
+                        };
+                        assert!(statuses.iter().all(|&st| st == 0), "trial {trial} {}: {statuses:x?}", stringify!($arm));
+                        off += $n;
+                    }
+                )*
+                assert_eq!(off, $nj);
+            }
         }
     };
+}
+
+/// Hostile `f64`s for the no-panic test (xorshift64*, deterministic).
+struct Hostile {
+    state: u64,
+    /// About one entry in `one_in` is hostile.
+    one_in: u64,
+}
+
+impl Hostile {
+    fn next(&mut self) -> u64 {
+        self.state ^= self.state >> 12;
+        self.state ^= self.state << 25;
+        self.state ^= self.state >> 27;
+        self.state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// `usual`, or (about one time in `one_in`) one of NaN, ±∞, ±1e308, a subnormal, ±0, or
+    /// `usual` scaled by 1e6.
+    fn pick(&mut self, usual: f64) -> f64 {
+        if self.next() % self.one_in != 0 {
+            return usual;
+        }
+        match self.next() % 9 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => 1e308,
+            4 => -1e308,
+            5 => 5e-324,
+            6 => 0.0,
+            7 => -0.0,
+            8 => usual * 1e6,
+            _ => usual,
+        }
+    }
 }
 
 fn cref0<const M: usize>(
@@ -331,10 +464,11 @@ fn status_text_into_a_buffer() {
 }
 
 #[test]
-fn every_compiled_in_pair_is_listed() {
+fn every_compiled_in_fixed_base_pair_is_listed() {
     let names: Vec<&str> = coopdyn_capi::pairs().iter().map(|p| p.name).collect();
     let models: Vec<&str> = coopdyn_generated::PAIRS
         .iter()
+        .filter(|p| p.model().base.is_none())
         .map(|p| p.model().name)
         .collect();
     assert_eq!(names, models);

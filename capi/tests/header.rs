@@ -2,7 +2,8 @@
 //! compiled-in pairs: the functions, lengths and status bits of this build. A header that differs
 //! fails with its first differing line; `COOPDYN_BLESS=1` rewrites the headers instead (review
 //! the diff like code). Pairs that are not bundled (`COOPDYN_PAIR`) have no checked-in header and
-//! are skipped.
+//! are skipped; a checked-in header of a compiled-in pair without a C ABI fails. CI (`.ci/run`)
+//! runs this with every bundled pair compiled in.
 
 use coopdyn_capi::header;
 use std::path::Path;
@@ -44,6 +45,28 @@ fn checked_in_headers_match_the_code() {
             old.lines().nth(first).unwrap_or("(end of file)"),
             text.lines().nth(first).unwrap_or("(end of file)")
         ));
+    }
+    // A checked-in header of a compiled-in pair that the code no longer writes (a pair that
+    // lost its C ABI, e.g. on a moving base) is stale too.
+    let written: Vec<String> = header::files().into_iter().map(|(f, _)| f).collect();
+    let compiled: Vec<&str> = coopdyn_generated::PAIRS
+        .iter()
+        .map(|p| p.model().name)
+        .collect();
+    for entry in std::fs::read_dir(&include).expect("capi/include") {
+        let file = entry.expect("capi/include entry").file_name();
+        let file = file.to_string_lossy();
+        let pair = file
+            .strip_prefix("coopdyn_")
+            .and_then(|f| f.strip_suffix(".h"));
+        if let Some(pair) = pair
+            && compiled.contains(&pair)
+            && !written.iter().any(|w| *w == *file)
+        {
+            stale.push(format!(
+                "{file}: checked in, but pair `{pair}` has no C ABI"
+            ));
+        }
     }
     assert!(
         stale.is_empty(),
