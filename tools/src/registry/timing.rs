@@ -13,7 +13,7 @@ use coopdyn_runtime::closed_chain::{
 };
 use std::hint::black_box;
 
-mod inputs;
+pub(crate) mod inputs;
 pub use inputs::{
     BENCH_CONFIG, BENCH_DT, BENCH_IMPEDANCE, TickInputs, bench_gains, closed_state_ring,
     tick_inputs,
