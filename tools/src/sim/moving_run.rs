@@ -17,6 +17,7 @@ use coopdyn_runtime::closed_chain::{
     ArmSet, ClosedChain, Config, Flat, Gains, ObjectReference, TrackingState,
 };
 use nalgebra::{SVector, Vector3};
+use std::time::Instant;
 
 /// The base at one sample (world).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -152,6 +153,7 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
         stopped: None,
     };
     let dt = sc.dt;
+    let mut tick_ns = 0u64;
     for k in 0..=n_steps {
         let s = Mc::<P, M, NA>::state(&sim.q, &sim.qd, &sim.base, kind, &cfg);
         let st = &s.state;
@@ -169,7 +171,8 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
                         f_b: &mut SVector<f64, M>| {
             let r = path.reference::<M>(t);
             let eps_d: P::Eps = load.eps::<P::Eps, M>(t, &mat3(&r.rot));
-            Mc::<P, M, NA>::track_tick(
+            let start = Instant::now();
+            let st = Mc::<P, M, NA>::track_tick(
                 q,
                 qd,
                 b,
@@ -183,7 +186,9 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
                 &cfg,
                 tau,
                 f_b,
-            )
+            );
+            tick_ns = start.elapsed().as_nanos() as u64;
+            st
         };
         let rep = sim.step(&mut ctrl);
         rec.record.samples.push(Sample {
@@ -208,7 +213,7 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
                 rep.projection.position_before,
                 rep.projection.velocity_before,
             ],
-            tick_ns: 0,
+            tick_ns,
             status: rep.control_status.bits(),
         });
         let tw = expand_vec(&base_now.twist);
