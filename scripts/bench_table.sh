@@ -10,8 +10,11 @@
 #
 # Environment: FEATURES (cargo features, default all-pairs), PIN_TICK (baseline binary, default
 # /tmp/pin_tick; built when missing), PIN_KERNELS (scripts/pin_kernels.cpp's binary, default
-# /tmp/pin_kernels), PIN_BASELINE_DIR (the anchor folder), PIN_VENV, CARGO_TARGET_DIR,
-# BENCH_ITERATIONS (ticks for the latency percentiles, default 200000).
+# /tmp/pin_kernels), PIN_MOVING (scripts/pin_moving_base.cpp's binary, the free-floating tick
+# baseline, default /tmp/pin_moving_base; built when missing or older than its source),
+# COOPDYN_MOVING_PART (the `coopdyn bench --pair` part holding coopdyn's free-floating tick, see
+# below), PIN_BASELINE_DIR (the anchor folder), PIN_VENV, CARGO_TARGET_DIR, BENCH_ITERATIONS
+# (ticks for the latency percentiles, default 200000).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -27,16 +30,27 @@ if [ ! -x "$pin" ]; then
   "$anchor/build.sh" "$pin"   # also installs Pinocchio into its private venv
 fi
 # Per-arm kernels for every arm (any joint count): scripts/pin_kernels.cpp, same flags as the anchor.
-pink=${PIN_KERNELS:-/tmp/pin_kernels}
-if [ ! -x "$pink" ] || [ scripts/pin_kernels.cpp -nt "$pink" ]; then
-  venv=${PIN_VENV:-$HOME/.cache/coopdyn-pin-baseline}
-  P=$("$venv/bin/python" -c "import cmeel,os;print(os.path.realpath(os.path.join(os.path.dirname(cmeel.__file__),'..','cmeel.prefix')))")
+venv=${PIN_VENV:-$HOME/.cache/coopdyn-pin-baseline}
+P=$("$venv/bin/python" -c "import cmeel,os;print(os.path.realpath(os.path.join(os.path.dirname(cmeel.__file__),'..','cmeel.prefix')))")
+# One of this repository's Pinocchio programs (scripts/*.cpp) with the anchor's flags.
+pin_build() { # SOURCE OUT
   g++ -O3 -DNDEBUG -std=c++17 \
     -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
     -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_WITH_URDFDOM -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 \
     -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 -DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0 \
     -I"$P/include" -I"$P/include/eigen3" -I"$P/include/urdfdom_headers" -I"$P/include/urdfdom" \
-    scripts/pin_kernels.cpp -o "$pink" -L"$P/lib" -lpinocchio_default -lpinocchio_parsers -Wl,-rpath,"$P/lib"
+    "$1" -o "$2" -L"$P/lib" -lpinocchio_default -lpinocchio_parsers -Wl,-rpath,"$P/lib"
+}
+pink=${PIN_KERNELS:-/tmp/pin_kernels}
+if [ ! -x "$pink" ] || [ scripts/pin_kernels.cpp -nt "$pink" ]; then
+  pin_build scripts/pin_kernels.cpp "$pink"
+fi
+# The free-floating tick on a free-flyer tree (scripts/pin_moving_base.cpp). Optional: if it does
+# not build, the table goes without its rows (a warning says so).
+pinm=${PIN_MOVING:-/tmp/pin_moving_base}
+if [ ! -x "$pinm" ] || [ scripts/pin_moving_base.cpp -nt "$pinm" ]; then
+  pin_build scripts/pin_moving_base.cpp "$pinm" ||
+    echo "warning: scripts/pin_moving_base.cpp did not build; no moving-base rows" >&2
 fi
 
 tmp=$(mktemp -d)
@@ -62,11 +76,67 @@ for pair in $pairs; do
     fi
   done
 done
+# Moving bases (issue 13): the Pinocchio free-floating tick for every compiled-in pair with a
+# free_floating [base] and two 6-joint arms (pin_moving_base refuses others: planar swain_morris).
+moving=()
+if [ -x "$pinm" ]; then
+  for pair in $pairs; do
+    toml=robots/$pair/pair.toml
+    [ -f "$toml" ] && grep -q '^kind *= *"free_floating"' "$toml" || continue
+    if "$pinm" "$toml" > "$tmp/$pair.moving.txt" 2> "$tmp/$pair.moving.err"; then
+      moving+=("$pair")
+    elif ! grep -q "not covered:" "$tmp/$pair.moving.err"; then
+      echo "warning: pin_moving_base on $pair failed:" >&2
+      cat "$tmp/$pair.moving.txt" "$tmp/$pair.moving.err" >&2
+    fi
+  done
+fi
 date=$(date -u +"%Y-%m-%d %H:%M UTC")
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -1)
 machine="${cpu:-unknown CPU}, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 "$bin" bench --table --iterations "$iterations" "${pins[@]}" --date "$date" --machine "$machine" \
   > "$tmp/table.md"
+
+# The moving-base rows (after coopdyn's table, same sitting).
+ns_of() { # FILE NAME: the value of a `<NAME> <value> ns` line
+  awk -v n="$2" 'NF >= 3 && $NF == "ns" { line = $0; sub(/[ \t]+[^ \t]+[ \t]+ns[ \t]*$/, "", line)
+    if (line == n) { print $(NF - 1); exit } }' "$1"
+}
+# JOIN HERE, coopdyn side (not written yet): coopdyn's free-floating two-arm tick, the counterpart
+# of track_tick on the moving base, is to appear as a `coopdyn bench --pair PAIR` part line
+# `<COOPDYN_MOVING_PART> <value> ns`. Until that part exists the coopdyn cell says so; nothing is
+# estimated or borrowed from the fixed-base tick. Since ab38129 `coopdyn bench --pair space_ur5`
+# times MovingChain::track_tick as its latency lines (`p50 <v> ns`): COOPDYN_MOVING_PART=p50 joins
+# that (one clock reading per tick, not the best-of-batches mean of the other rows: say so if
+# used). The proper join is a TimedPart for the moving tick in `coopdyn bench --table`'s own
+# interleaved measurement (and this lookup can go).
+moving_part=${COOPDYN_MOVING_PART:-free_floating_tick}
+for pair in ${moving[@]+"${moving[@]}"}; do
+  f=$tmp/$pair.moving.txt
+  pin_ns=$(ns_of "$f" "free-floating tick (inverse-dynamics form)")
+  coopdyn_ns=""
+  if "$bin" bench --pair "$pair" --iterations 1000 > "$tmp/$pair.bench.txt" 2> /dev/null; then
+    coopdyn_ns=$(ns_of "$tmp/$pair.bench.txt" "$moving_part")
+  fi
+  {
+    echo
+    echo "#### $pair, free-floating base (Pinocchio: free-flyer root joint with both arms appended, \`scripts/pin_moving_base.cpp\`)"
+    echo
+    echo "| kernel | ops | ns | Pinocchio ns | ratio |"
+    echo "|---|---:|---:|---:|---:|"
+    for k in "crba (floating tree, WORLD)" "nle (floating tree)" \
+             "fk(q, v, 0) + tip J + classical acc x2" "free-floating tick via computeAllTerms"; do
+      echo "| Pinocchio $k | – |  | $(printf '%.0f' "$(ns_of "$f" "$k")") |  |"
+    done
+    if [ -n "$coopdyn_ns" ]; then
+      ratio=$(awk -v p="$pin_ns" -v c="$coopdyn_ns" 'BEGIN { r = p / c;
+        printf "%.2f× (%s ≥ 5×)", r, (r >= 5 ? "meets" : "misses") }')
+      echo "| **free-floating tick ($moving_part)** vs inverse-dynamics form | – | **$coopdyn_ns** | $(printf '%.0f' "$pin_ns") | $ratio |"
+    else
+      echo "| **free-floating tick** vs inverse-dynamics form | – | not yet timed (no \`$moving_part\` part in \`coopdyn bench --pair $pair\`) | $(printf '%.0f' "$pin_ns") | target ≥ 5× |"
+    fi
+  } >> "$tmp/table.md"
+done
 
 if [ "${1:-}" = "--print" ]; then
   cat "$tmp/table.md"
