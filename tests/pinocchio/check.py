@@ -101,7 +101,13 @@ def main():
         for _ in range(STATES):
             q = rng.uniform(-math.pi, math.pi, sum(dofs))
             qd = rng.uniform(-2.0, 2.0, sum(dofs))
-            states.append({"q": q.tolist(), "qd": qd.tolist()})
+            state = {"q": q.tolist(), "qd": qd.tolist()}
+            if cfg.get("base", {}).get("kind", "fixed") != "fixed":
+                # A moving base (SPEC.md §6) at the identity, at rest: the arms' world values are
+                # then their mounts' (base_pose in the base frame), C the fixed-base bias.
+                m = 3 if cfg.get("planar", False) else 6
+                state.update({"base_p": [0.0, 0.0, 0.0], "base_R": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], "base_v": [0.0] * m})
+            states.append(state)
         out = subprocess.run([exe, "eval", "--pair", name], input=json.dumps({"states": states}), check=True, capture_output=True, text=True)
         result = json.loads(out.stdout)
         if result["n"] != dofs:

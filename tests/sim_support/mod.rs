@@ -5,9 +5,15 @@
 use coopdyn_tools::registry::PairEntry;
 use nalgebra::DMatrix;
 
-/// Every compiled-in pair.
+/// Every compiled-in pair on a fixed base (the pairs on a moving base have their own simulation
+/// tests, `moving_base_sim.rs`: their plant is the base + arms tree and a free-flying base is held
+/// by its own feedback, so the fixed layer's exact error dynamics do not apply to them).
 pub fn pairs() -> Vec<&'static dyn PairEntry> {
-    let v = coopdyn_generated::PAIRS.to_vec();
+    let v: Vec<&'static dyn PairEntry> = coopdyn_generated::PAIRS
+        .iter()
+        .copied()
+        .filter(|p| p.base_kind().is_none())
+        .collect();
     assert!(!v.is_empty(), "no pair compiled in");
     v
 }

@@ -55,6 +55,35 @@ pub struct ClosedChainEval {
     pub status: Vec<&'static str>,
 }
 
+impl ClosedChainEval {
+    /// The state-level keys of a state and its matrices (no control, no forward dynamics).
+    pub fn of<P: Pair<M, NA>, const M: usize, const NA: usize>(
+        s: &coopdyn_runtime::closed_chain::State<P, M, NA>,
+        view: &coopdyn_runtime::closed_chain::matrices::MatricesView<'_>,
+    ) -> ClosedChainEval {
+        let dd = dense::distribution(&s.dist);
+        let tips = <P::Arms as ArmSet<M, NA>>::tips(&s.tick.arms);
+        let DePascali { g, a_bar, b_bar } =
+            dense::de_pascali(&tips, &s.r, &s.omega, P::MODEL.planar);
+        ClosedChainEval {
+            r: s.r.iter().map(|x| vec![x[0], x[1], x[2]]).collect(),
+            l: rows(&dd.l),
+            psi: rows(&dd.psi),
+            m: rows(&dd.m),
+            phi: rows(&dd.phi),
+            a: rows(&dense::matrix(&view.a)),
+            gamma: rows(&dense::matrix(&view.gamma)),
+            upsilon: rows(&dense::matrix(&view.upsilon)),
+            d: rows(&dense::matrix(&view.d)),
+            nu: view.nu.to_vec(),
+            g: rows(&g),
+            a_bar: rows(&a_bar),
+            b_bar: b_bar.iter().copied().collect(),
+            ..ClosedChainEval::default()
+        }
+    }
+}
+
 /// De Pascali's quantities of one state (the `eval` CLI's keys `h_int`, `h_w`), flat.
 #[derive(Clone, Debug, Default)]
 pub struct FormationEval {
@@ -214,28 +243,8 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> PairEntry for Entry<P, M, 
         };
         let s = Cc::<P, M, NA>::state(&q, &qd, &cfg);
         let mx = Cc::<P, M, NA>::matrices(&s);
-        let view = mx.view();
-        let dd = dense::distribution(&s.dist);
-        let tips = <P::Arms as ArmSet<M, NA>>::tips(&s.tick.arms);
-        let DePascali { g, a_bar, b_bar } =
-            dense::de_pascali(&tips, &s.r, &s.omega, P::MODEL.planar);
         let mut status: Status = s.status();
-        let mut out = ClosedChainEval {
-            r: s.r.iter().map(|x| vec![x[0], x[1], x[2]]).collect(),
-            l: rows(&dd.l),
-            psi: rows(&dd.psi),
-            m: rows(&dd.m),
-            phi: rows(&dd.phi),
-            a: rows(&dense::matrix(&view.a)),
-            gamma: rows(&dense::matrix(&view.gamma)),
-            upsilon: rows(&dense::matrix(&view.upsilon)),
-            d: rows(&dense::matrix(&view.d)),
-            nu: view.nu.to_vec(),
-            g: rows(&g),
-            a_bar: rows(&a_bar),
-            b_bar: b_bar.iter().copied().collect(),
-            ..ClosedChainEval::default()
-        };
+        let mut out = ClosedChainEval::of::<P, M, NA>(&s, &mx.view());
         match (nu_dot, eps) {
             (Some(nd), Some(e)) => {
                 let nd: P::Nu = flat("nu_dot", nd)?;

@@ -3,7 +3,6 @@
 //! fixed-base [`Entry`] of the same pair (with the base at its identity pose, at rest).
 
 use super::{ClosedChainEval, Entry, FormationEval, PairEntry, TimedPart, finite, flat};
-use crate::dense::{self, DePascali, rows};
 use crate::reference::ClosedState;
 use crate::sim::de_pascali::{DpRecord, DpScenario};
 use crate::sim::moving_run::MovingRecord;
@@ -13,7 +12,7 @@ use coopdyn_runtime::closed_chain::arm_set::{ArmAt, FloatingArmSet, FloatingVisi
 use coopdyn_runtime::closed_chain::moving_base::{
     BaseFrame, BaseKind, BaseState, GeneralizedMatrices, MovingChain, MovingPair,
 };
-use coopdyn_runtime::closed_chain::{ArmSet, ArmState, Config, Flat, ImpedanceGains, Status};
+use coopdyn_runtime::closed_chain::{ArmState, Config, Flat, ImpedanceGains, Status};
 use coopdyn_runtime::kernels::PairKernels;
 use coopdyn_runtime::model::PairModel;
 use nalgebra::SVector;
@@ -160,27 +159,8 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingEntry<P, M, NA
         let fixed = coopdyn_runtime::closed_chain::ClosedChain::<P, M, NA>::matrices(st);
         let view = coopdyn_runtime::closed_chain::ClosedChainMatrices::view(&fixed);
         let model = <P::Generalized as GeneralizedMatrices<M, NA>>::assemble(&s);
-        let dd = dense::distribution(&st.dist);
-        let tips = <P::Arms as ArmSet<M, NA>>::tips(&st.tick.arms);
-        let DePascali { g, a_bar, b_bar } =
-            dense::de_pascali(&tips, &st.r, &st.omega, P::MODEL.planar);
         let mut status: Status = st.status();
-        let mut chain = ClosedChainEval {
-            r: st.r.iter().map(|x| vec![x[0], x[1], x[2]]).collect(),
-            l: rows(&dd.l),
-            psi: rows(&dd.psi),
-            m: rows(&dd.m),
-            phi: rows(&dd.phi),
-            a: rows(&dense::matrix(&view.a)),
-            gamma: rows(&dense::matrix(&view.gamma)),
-            upsilon: rows(&dense::matrix(&view.upsilon)),
-            d: rows(&dense::matrix(&view.d)),
-            nu: view.nu.to_vec(),
-            g: rows(&g),
-            a_bar: rows(&a_bar),
-            b_bar: b_bar.iter().copied().collect(),
-            ..ClosedChainEval::default()
-        };
+        let mut chain = ClosedChainEval::of::<P, M, NA>(st, &view);
         let mut out = MovingEval::default();
         match (nu_dot, eps) {
             (Some(nd), Some(e)) => {
