@@ -37,6 +37,26 @@ pub fn selected_pairs(
     paths
 }
 
+/// The folder relative `COOPDYN_PAIR` paths are taken against: the workspace root, where a user
+/// runs cargo — the parent of `generated/`, whose manifest dir (`manifest`) the build script is
+/// given (cargo runs build scripts in the package's folder, not where it was started).
+pub fn workspace_root(manifest: &Path) -> PathBuf {
+    manifest
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| manifest.join(".."))
+}
+
+/// A `COOPDYN_PAIR` path as the build script opens it: a relative one against `root` (see
+/// [`workspace_root`]), an absolute one as it is.
+pub fn resolve_pair_path(root: &Path, path: &Path) -> PathBuf {
+    if path.is_relative() {
+        root.join(path)
+    } else {
+        path.to_path_buf()
+    }
+}
+
 /// Loads every pair, collecting all problems; two pairs with one `name` is an error.
 pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Pair>, Errors> {
     let mut errors = Errors::default();
@@ -82,7 +102,8 @@ pub fn run_build_script() -> i32 {
 }
 
 /// The build script with its environment (`CARGO_MANIFEST_DIR`, `OUT_DIR`, `CARGO_FEATURE_*`,
-/// `COOPDYN_PAIR`) and output streams given: cargo instructions go to `out`, problems to `err`
+/// `COOPDYN_PAIR`, whose relative paths are taken against [`workspace_root`]) and output streams
+/// given: cargo instructions go to `out`, problems to `err`
 /// as `error:` lines naming file, element and fix (no panic, no backtrace). Returns the exit code.
 pub fn run_build(
     vars: &[(String, String)],
@@ -92,15 +113,21 @@ pub fn run_build(
     let var = |k: &str| vars.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
     let _ = writeln!(out, "cargo::rerun-if-env-changed={PAIR_VAR}");
     let manifest = PathBuf::from(var("CARGO_MANIFEST_DIR").unwrap_or_else(|| ".".into()));
-    let robots = manifest
-        .parent()
-        .map(|p| p.join("robots"))
-        .unwrap_or_else(|| manifest.join("..").join("robots"));
+    let root = workspace_root(&manifest);
+    let robots = root.join("robots");
     let Some(out_dir) = var("OUT_DIR").map(PathBuf::from) else {
         let _ = writeln!(err, "error: OUT_DIR is not set (run this through cargo)");
         return 1;
     };
-    let paths = selected_pairs(&robots, vars.iter().cloned(), var(PAIR_VAR).as_deref());
+    // Relative COOPDYN_PAIR paths are taken against the workspace root (the bundled ones are
+    // absolute already); each is remembered as given, for the messages.
+    let given = selected_pairs(&robots, vars.iter().cloned(), var(PAIR_VAR).as_deref());
+    let relative: Vec<(PathBuf, &PathBuf)> = given
+        .iter()
+        .filter(|p| p.is_relative())
+        .map(|p| (resolve_pair_path(&root, p), p))
+        .collect();
+    let paths: Vec<PathBuf> = given.iter().map(|p| resolve_pair_path(&root, p)).collect();
     for p in &paths {
         let _ = writeln!(out, "cargo::rerun-if-changed={}", p.display());
     }
@@ -113,7 +140,19 @@ pub fn run_build(
     }
     let pairs = match load_all(&paths) {
         Ok(p) => p,
-        Err(e) => {
+        Err(mut e) => {
+            for d in &mut e.0 {
+                if let Some((_, as_given)) = relative.iter().find(|(p, _)| *p == d.file)
+                    && d.element == "file"
+                {
+                    d.fix = format!(
+                        "{}; {PAIR_VAR}'s relative path '{}' is taken against the workspace root {}",
+                        d.fix,
+                        as_given.display(),
+                        root.display()
+                    );
+                }
+            }
             for d in &e.0 {
                 let _ = writeln!(err, "error: {d}");
             }

@@ -139,3 +139,105 @@ fn two_pairs_with_one_name_are_refused_and_a_good_pair_generates() {
         "unchanged output is not rewritten"
     );
 }
+
+/// A folder holding a copy of the planar pair as `name` (pair.toml and its URDF).
+fn user_pair(dir: &Path, name: &str) {
+    let robots = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("robots")
+        .join("planar_pair");
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::copy(robots.join("planar3.urdf"), dir.join("planar3.urdf")).unwrap();
+    let toml = std::fs::read_to_string(robots.join("pair.toml")).unwrap();
+    let toml = toml.replace("name = \"planar_pair\"", &format!("name = \"{name}\""));
+    assert!(toml.contains(name));
+    std::fs::write(dir.join("pair.toml"), toml).unwrap();
+}
+
+/// Issue 15: `COOPDYN_PAIR=../mine/pair.toml cargo build` from the workspace root reads the file
+/// next to the workspace, not next to `generated/` (where cargo runs the build script).
+#[test]
+fn a_relative_pair_path_is_taken_against_the_workspace_root() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("ws");
+    let generated = root.join("generated");
+    std::fs::create_dir_all(&generated).unwrap();
+    user_pair(&dir.path().join("mine"), "mine");
+    let out_dir = dir.path().join("out");
+    let (code, out, err) = run(&[
+        ("CARGO_MANIFEST_DIR", generated.to_str().unwrap()),
+        ("OUT_DIR", out_dir.to_str().unwrap()),
+        ("COOPDYN_PAIR", "../mine/pair.toml"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let resolved = root.join("../mine/pair.toml");
+    assert!(
+        out.contains(&format!("cargo::rerun-if-changed={}", resolved.display())),
+        "rerun-if-changed names the resolved path: {out}"
+    );
+    assert!(
+        out.contains(&format!(
+            "cargo::rerun-if-changed={}",
+            root.join("../mine/planar3.urdf").display()
+        )),
+        "{out}"
+    );
+    let pairs = std::fs::read_to_string(out_dir.join("pairs.rs")).unwrap();
+    assert!(pairs.contains("pub mod mine"), "the pair is generated");
+    // Absolute paths are unchanged, and mix with relative ones.
+    user_pair(&dir.path().join("other"), "other");
+    let both = format!(
+        "{}:mine/pair.toml",
+        dir.path().join("other").join("pair.toml").display()
+    );
+    std::fs::rename(dir.path().join("mine"), root.join("mine")).unwrap();
+    let (code, _, err) = run(&[
+        ("CARGO_MANIFEST_DIR", generated.to_str().unwrap()),
+        ("OUT_DIR", out_dir.to_str().unwrap()),
+        ("COOPDYN_PAIR", &both),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let pairs = std::fs::read_to_string(out_dir.join("pairs.rs")).unwrap();
+    assert!(pairs.contains("pub mod other") && pairs.contains("pub mod mine"));
+}
+
+#[test]
+fn a_relative_pair_path_that_is_missing_names_the_folder_it_was_taken_against() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("ws");
+    let generated = root.join("generated");
+    std::fs::create_dir_all(&generated).unwrap();
+    let (code, _, err) = run(&[
+        ("CARGO_MANIFEST_DIR", generated.to_str().unwrap()),
+        ("OUT_DIR", dir.path().join("out").to_str().unwrap()),
+        ("COOPDYN_PAIR", "../mine/pair.toml"),
+    ]);
+    assert_eq!(code, 1);
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert_eq!(
+        lines[0],
+        format!(
+            "error: {}: file: cannot be read: No such file or directory (os error 2) (fix: check \
+             the path to pair.toml; COOPDYN_PAIR's relative path '../mine/pair.toml' is taken \
+             against the workspace root {})",
+            root.join("../mine/pair.toml").display(),
+            root.display()
+        )
+    );
+    // An absolute path that is missing keeps the message it had.
+    let missing = dir.path().join("nope.toml");
+    let (code, _, err) = run(&[
+        ("CARGO_MANIFEST_DIR", generated.to_str().unwrap()),
+        ("OUT_DIR", dir.path().join("out").to_str().unwrap()),
+        ("COOPDYN_PAIR", missing.to_str().unwrap()),
+    ]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        err.trim_end(),
+        format!(
+            "error: {}: file: cannot be read: No such file or directory (os error 2) (fix: check the path to pair.toml)",
+            missing.display()
+        )
+    );
+}
