@@ -56,6 +56,37 @@ fn fails_cleanly(args: &[&str], stdin: &[u8], want: &str) -> String {
     lines[0].to_string()
 }
 
+/// The failure is clean (exit code 1, exactly one stderr line `error: ...` containing `want`)
+/// after some output: stdout is empty or the beginning of `complete` (the output of the same
+/// states without the error) up to the end of some state, without the closing `]}`, so that it
+/// never parses as a result.
+fn fails_after_output(args: &[&str], stdin: &[u8], want: &str, complete: &[u8]) {
+    let out = run(args, stdin);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{args:?}: panic:\n{err}");
+    assert_eq!(out.status.code(), Some(1), "{args:?}: stderr:\n{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: want one stderr line:\n{err}");
+    assert!(
+        lines[0].starts_with("error: ") && lines[0].contains(want),
+        "{err}"
+    );
+    let partial = &out.stdout;
+    assert!(
+        partial.len() < complete.len(),
+        "{args:?}: the whole output was written"
+    );
+    assert_eq!(
+        partial[..],
+        complete[..partial.len()],
+        "not a prefix of the output"
+    );
+    if !partial.is_empty() {
+        assert_eq!(complete[partial.len()], b',', "cut inside a state");
+        assert!(serde_json::from_slice::<serde_json::Value>(partial).is_err());
+    }
+}
+
 /// The first compiled-in pair: its name, `n = Σ N_i` joints, `k = M(N − 1)` entries of `ε` (so
 /// `ν` has `n − k`) and its home pose.
 fn pair() -> (&'static str, usize, usize, Vec<f64>) {
@@ -299,12 +330,79 @@ fn eval_huge_input() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["states"].as_array().unwrap().len(), count);
     assert!(t.elapsed().as_secs() < 60, "{:?}", t.elapsed());
-    // A huge bad input fails on its first bad state.
+    // A huge bad input fails on its first bad state; the states before it were already written
+    // (the output is streamed): stdout holds the beginning of the document, never all of it.
     let bad = format!("{}{}", &input[..input.len() - 2], ",{\"q\":[1]}]}");
-    eval_fails(&bad, &format!("state {count}: \"q\" has 1 entries"));
+    fails_after_output(
+        &["eval", "--pair", name],
+        bad.as_bytes(),
+        &format!("state {count}: \"q\" has 1 entries"),
+        &out.stdout,
+    );
     // Megabytes of digits.
     let digits = format!("{{\"states\":[{{\"q\":[{}]}}]}}", "9".repeat(5_000_000));
     eval_fails(&digits, "number out of range");
+}
+
+/// The input is read state by state, and still gives the message the whole-document reading
+/// gave: a JSON syntax error or invalid UTF-8 anywhere wins over a bad state before it; a wrong
+/// shape over an unknown top-level key (the alphabetically first), which wins over the states
+/// before or after it; values that are not used are checked as JSON all the same. A second
+/// `states` is refused (it used to replace the first).
+#[test]
+fn eval_streamed_input_reports_what_the_whole_document_would() {
+    let (name, n, _, q) = pair();
+    let good = format!("{{\"q\":{},\"qd\":{}}}", list(&q), list(&vec![0.0; n]));
+    let shape = "the input must be an object {\"states\": [{\"q\": [...], \"qd\": [...]}, ...]}";
+    eval_fails(
+        &format!("{{\"states\":[{{\"q\":[1]}},{good}"),
+        "stdin is not valid JSON: EOF while parsing a list",
+    );
+    eval_fails(
+        &format!("{{\"states\":[{good},{{\"q\":[1]}},{good},]}}"),
+        "stdin is not valid JSON: trailing comma",
+    );
+    fails_cleanly(
+        &["eval", "--pair", name],
+        format!("{{\"states\":[{good},,]}} \u{e9}\u{e9}").as_bytes(),
+        "stdin is not valid JSON: expected value",
+    );
+    let mut bad_utf8 = format!("{{\"states\":[{good},,]}} ").into_bytes();
+    bad_utf8.extend_from_slice(b"\xff");
+    fails_cleanly(
+        &["eval", "--pair", name],
+        &bad_utf8,
+        "cannot read stdin: stream did not contain valid UTF-8",
+    );
+    eval_fails(
+        &format!("{{\"states\":[{good}],\"extra\":1}}"),
+        "the input: unknown key \"extra\" (known keys: states)",
+    );
+    eval_fails(
+        &format!("{{\"zz\":1,\"states\":[{good},{{\"q\":[1]}}],\"aa\":2}}"),
+        "the input: unknown key \"aa\" (known keys: states)",
+    );
+    eval_fails("{\"extra\":1,\"states\":{\"q\":[1]}}", shape);
+    eval_fails("{\"extra\":1}", shape);
+    eval_fails(
+        &format!("{{\"states\":[{good}],\"states\":[]}}"),
+        "the input: duplicate key \"states\"",
+    );
+    eval_fails(
+        &format!("{{\"extra\":{}}}", "[".repeat(1000)),
+        "stdin is not valid JSON: recursion limit exceeded at line 1 column 136",
+    );
+    eval_fails(
+        "{\"extra\": [1e999], \"states\": []}",
+        "stdin is not valid JSON: number out of range at line 1 column 16",
+    );
+    // Multi-byte characters across the reader's 64 KiB blocks are fine.
+    let key = "\u{e9}\u{20ac}\u{1f600}".repeat(20_000);
+    let line = eval_fails(
+        &format!("{{\"states\":[{good}],\"{key}\":1}}"),
+        "the input: unknown key \"",
+    );
+    assert!(line.contains(&key), "the key is read back intact");
 }
 
 #[test]
