@@ -2,7 +2,7 @@
 //!
 //! Three passes, each reporting everything it finds:
 //! 1. TOML syntax (toml's error span becomes `line:column`);
-//! 2. the schema walk over a spanned view of the document ([`spans`]): every unknown key (with a
+//! 2. the schema walk over a spanned view of the document (`spans`): every unknown key (with a
 //!    "did you mean" by edit distance) and every missing required key, with its table;
 //! 3. serde into `#[serde(deny_unknown_fields)]` structs for the types, then the semantic checks:
 //!    `name` is `[a-z0-9_]+`, at least two `[[arm]]` (N arms, in order: SPEC.md §5), all numbers

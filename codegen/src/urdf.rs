@@ -1,7 +1,7 @@
 //! Reading and validating a URDF: the whole kinematic tree of one file.
 //!
 //! Two readers, each doing what it is good at:
-//! 1. roxmltree reads the raw text ([`raw`]): every number of every `<link>` and `<joint>` is
+//! 1. roxmltree reads the raw text (`raw`): every number of every `<link>` and `<joint>` is
 //!    checked (exactly 3 finite numbers in `xyz`/`rpy`/`axis`, finite scalars, mass ≥ 0, inertia
 //!    positive semi-definite and satisfying the triangle inequality, `lower <= upper`, non-zero
 //!    axes), with line numbers; then the tree structure (duplicate names, dangling parent/child,

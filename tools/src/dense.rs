@@ -1,6 +1,6 @@
 //! Dense forms of the closed-chain layer's blocks for N arms (nalgebra's dynamic matrices), for
 //! the inspection CLI and the checks: `L` (M×MN), `Ψ` (MN×M(N−1)), `M` (M(N−1)×MN), `Φ` (MN×M),
-//! the matrices of [`MatricesView`], and De Pascali's `G`, `Ā`, `b̄` (SPEC.md §5, P's conventions).
+//! the matrices of [`MatricesView`](coopdyn_runtime::closed_chain::matrices::MatricesView), and De Pascali's `G`, `Ā`, `b̄` (SPEC.md §5, P's conventions).
 
 use coopdyn_runtime::closed_chain::linalg::task_index;
 use coopdyn_runtime::closed_chain::matrices::DenseView;

@@ -1,6 +1,6 @@
 //! std tooling around the coopdyn runtime (`coopdyn-runtime` is what firmware links; nothing here
 //! is needed to run a tick):
-//! - [`reference`]: the generic numeric reference implementation every generated kernel and the
+//! - [`reference`](mod@reference): the generic numeric reference implementation every generated kernel and the
 //!   closed-chain layer are tested against (dynamic nalgebra types, written from the textbooks);
 //! - [`sim`]: the closed-loop simulator (RK4 on the closed-chain forward dynamics with closure
 //!   projection, allocation-free per step) and its scenarios;

@@ -1,6 +1,6 @@
 //! The closed-chain joint-space model (U eq. 36–47, 52–62; SPEC.md §3, §5) as dense matrices,
 //! assembled blockwise from the per-arm quantities of a [`State`]: the paper form of the control
-//! law, forward dynamics and the reduced-order model work on them ([`super::dynamics`]).
+//! law, forward dynamics and the reduced-order model work on them (`closed_chain::dynamics`).
 //!
 //! Sizes: `NT = Σ N_i` joints, `NR = NT − M(N − 1)` pseudovelocities, `NE = M(N − 1)` internal
 //! wrench entries. A pair names its [`Matrices`] type ([`Pair::Matrices`]); generic code (the

@@ -256,7 +256,8 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> Default for PartScratch<P,
 
 /// One call of a tick-level `part` (not the per-arm kernels) on the ring entry `s`, its whole
 /// result passed to `black_box`: the one definition of what each part runs, shared by
-/// [`time_part`] and the criterion benches. Per-arm parts do nothing here.
+/// `time_part` ([`PairEntry::time_part`](crate::registry::PairEntry::time_part)) and the criterion
+/// benches. Per-arm parts do nothing here.
 #[inline(always)]
 pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
     part: TimedPart,
@@ -365,7 +366,7 @@ pub(super) fn tick_latencies<P: Pair<M, NA>, const M: usize, const NA: usize>(
     }
     out
 }
-/// Median cost (ns) of timing an empty region with [`Instant`] (what [`tick_latencies`] values
+/// Median cost (ns) of timing an empty region with [`Instant`] (what `tick_latencies` values
 /// include on top of the tick).
 pub fn timer_overhead_ns() -> f64 {
     let mut v: Vec<f64> = (0..20_000)

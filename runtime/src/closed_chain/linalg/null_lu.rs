@@ -90,7 +90,7 @@ impl<const M: usize, const N: usize> NullLu<M, N> {
     }
 
     /// The minimum-norm solution `J⁺ b` of `J x = b`: the particular solution with `x_k = 0`
-    /// ([`Self::particular`]), minus its component along the null vector.
+    /// (`Self::particular`), minus its component along the null vector.
     pub fn solve_min_norm(&self, b: &SVector<f64, M>) -> SVector<f64, N> {
         self.solve_min_norm_plus(b, 0.0)
     }
