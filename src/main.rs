@@ -1,7 +1,7 @@
 //! `coopdyn`: the default demo, and the inspection / generation commands.
 //!
 //! `coopdyn pairs` lists compiled-in pairs; `coopdyn eval --pair NAME` evaluates kernels on JSON
-//! states from stdin; `coopdyn gen PAIR.toml --out DIR` writes a standalone no_std crate.
+//! states from stdin; `coopdyn gen PAIR.toml --out DIR` writes a standalone no_std crate that builds where it is written.
 
 mod cli;
 
@@ -91,9 +91,15 @@ enum Command {
         /// Print the resolved model (joints, frames, lumped masses) instead of / besides generating.
         #[arg(long)]
         emit_model: bool,
-        /// The `coopdyn-runtime` dependency written into the crate's Cargo.toml.
-        #[arg(long, default_value = "{ version = \"0.1\" }")]
-        runtime_dep: String,
+        /// The `coopdyn-runtime` dependency written into the crate's Cargo.toml, for a runtime
+        /// you publish yourself (e.g. `'{ version = "0.1", registry = "ours" }'`); by default the
+        /// runtime's sources are copied into the crate (`vendor/`), which then builds anywhere.
+        #[arg(long)]
+        runtime_dep: Option<String>,
+        /// With `--runtime-dep`: the `coopdyn-tools` dependency of the crate's `std` feature
+        /// (without it the crate has no `std` feature).
+        #[arg(long)]
+        tools_dep: Option<String>,
     },
 }
 
@@ -143,7 +149,14 @@ fn main() -> ExitCode {
             out,
             emit_model,
             runtime_dep,
-        }) => cli::gen_crate::run(&config, out.as_deref(), emit_model, &runtime_dep),
+            tools_dep,
+        }) => cli::gen_crate::run(
+            &config,
+            out.as_deref(),
+            emit_model,
+            runtime_dep.as_deref(),
+            tools_dep.as_deref(),
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
