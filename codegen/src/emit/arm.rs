@@ -309,13 +309,13 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
         format!("Joint space, the same in every frame: forwards to `{cname}::{kernel}`.")
     };
     let doc_pose = world(format!(
-        "Tip pose of `{tip}` in the world frame: position `p` (m) and rotation `R` (world <- tip)."
+        "Tip pose of `{tip}` in the world frame: position `p` (m) and rotation `R` (world <- tip): `T = T_mount T_chain(q)`, the mount being the arm's `base_pose`."
     ));
     let doc_j = world(format!(
         "Geometric Jacobian `J` (6×{n}) of the `{tip}` origin, world-aligned, rows `[v; ω]` (SPEC.md §1)."
     ));
     let doc_jdot = world(format!(
-        "`J̇` (6×{n}): time derivative of `J` along `q̇`, world-aligned."
+        "`J̇` (6×{n}): time derivative of `J` along `q̇`, world-aligned: `J̇ = Σ_k (∂J/∂q_k) q̇_k`."
     ));
     let doc_jdqd = world(format!(
         "`J̇ q̇` (6): classical acceleration `[a; α]` of the `{tip}` origin at `q̈ = 0`, world frame (SPEC.md §1)."

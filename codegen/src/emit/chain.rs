@@ -116,13 +116,13 @@ pub fn chain_kernels(arm: &Arm, gravity: [f64; 3]) -> ChainKernels {
     let trig_all = [q, sin_q, cos_q, qd, qdd];
     let (base, tip) = (&arm.base_link, &arm.tip_link);
     let doc_pose = format!(
-        "Tip pose of `{tip}` in the chain's base frame (`{base}`): position `p` (m) and rotation `R` ({base} <- tip)."
+        "Tip pose of `{tip}` in the chain's base frame (`{base}`): position `p` (m) and rotation `R` ({base} <- tip): forward kinematics `T(q) = Π_k T_origin,k T_k(q_k) T_tip`, `T_k` the rotation about (translation along) joint k's axis."
     );
     let doc_j = format!(
         "Geometric Jacobian `J` (6×{n}) of the `{tip}` origin, rows `[v; ω]` in the axes of the base frame (`{base}`; SPEC.md §1)."
     );
     let doc_jdot = format!(
-        "`J̇` (6×{n}): time derivative of `J` along `q̇`, base-frame axes (`{base}`; symbolic derivative of `jacobian`)."
+        "`J̇` (6×{n}): time derivative of `J` along `q̇`, base-frame axes (`{base}`): `J̇ = Σ_k (∂J/∂q_k) q̇_k`, the symbolic derivative of `jacobian`."
     );
     let doc_jdqd = format!(
         "`J̇ q̇` (6): classical acceleration `[a; α]` of the `{tip}` origin at `q̈ = 0`, base frame (`{base}`; SPEC.md §1)."
