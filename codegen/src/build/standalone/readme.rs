@@ -5,14 +5,19 @@
 use super::{Info, RuntimeSource};
 use crate::emit::Generated;
 
-/// The chain and arm lines of the generated module's documentation (`/// Chain 1: …`,
-/// `/// Arm 1 of the pair: …`).
-fn module_lines<'s>(generated: &'s Generated, prefix: &str) -> Vec<&'s str> {
+/// The first lines of the chain and arm modules' documentation, `(k, rest)` for
+/// `/// Chain k: rest` (`suffix` empty) or `/// Arm k of the pair: rest` (`suffix`
+/// `" of the pair"`); other lines that start with the word (`Arm 1's coupling …`) are not theirs.
+fn module_lines<'s>(generated: &'s Generated, word: &str, suffix: &str) -> Vec<(&'s str, &'s str)> {
     generated
         .source
         .lines()
         .filter_map(|l| l.trim_start().strip_prefix("/// "))
-        .filter(|l| l.starts_with(prefix))
+        .filter_map(|l| {
+            let (head, rest) = l.split_once(": ")?;
+            let k = head.strip_prefix(word)?.strip_suffix(suffix)?;
+            k.bytes().all(|b| b.is_ascii_digit()).then_some((k, rest))
+        })
         .collect()
 }
 
@@ -144,25 +149,26 @@ pub(super) fn readme(info: &Info, generated: &Generated, runtime: &RuntimeSource
         package = info.package,
         cfg = pair.config_path.display(),
     ));
-    for line in module_lines(generated, "Chain ") {
-        let (head, rest) = line.split_once(": ").unwrap_or((line, ""));
-        let k = head.trim_start_matches("Chain ");
+    for (k, rest) in module_lines(generated, "Chain ", "") {
         s.push_str(&format!(
             "- `chain{k}`: {rest} The base-frame kernels (the arm's mount not applied).\n"
         ));
     }
-    for line in module_lines(generated, "Arm ") {
-        let (head, rest) = line.split_once(": ").unwrap_or((line, ""));
-        let k = head
-            .trim_start_matches("Arm ")
-            .trim_end_matches(" of the pair");
+    let floating = if pair.base.is_some() {
+        " On the moving base: `floating_inverse_dynamics_trig` (joint torques and the base's \
+         wrench on the arm from the base's motion), `base_coupling_trig` (the arm's share of the \
+         base rows of the mass matrix), `MOVING_MASS`."
+    } else {
+        ""
+    };
+    for (k, rest) in module_lines(generated, "Arm ", " of the pair") {
         s.push_str(&format!(
             "- `arm{k}`: {rest} World-frame kernels: `tip_pose(q)`, `jacobian(q)` (`J`, rows \
              `[v; ω]`), `jacobian_dot(q, qd)`, `jacobian_dot_qd(q, qd)` (`J̇q̇`), \
              `tip_kinematics(q, qd)` (all three in one pass), `mass_matrix(q)` (`D`), \
              `bias(q, qd)` (`C`: Coriolis, centrifugal and gravity), \
              `inverse_dynamics(q, qd, qdd)`, the `_trig` forms on precomputed `joint_trig`; \
-             `MODEL`, `OP_COUNTS`, `Kernels` (typed `Arm<N>`, slice-based `ArmKernels`).\n"
+             `MODEL`, `OP_COUNTS`, `Kernels` (typed `Arm<N>`, slice-based `ArmKernels`).{floating}\n"
         ));
     }
     s.push_str(&format!(
@@ -170,7 +176,8 @@ pub(super) fn readme(info: &Info, generated: &Generated, runtime: &RuntimeSource
          - `ClosedChain` = `coopdyn_runtime::closed_chain::ClosedChain<Kernels, {task}, {na}>`: \
          `state`, `matrices`, `forward_dynamics`, `reduced_order`, `control_paper`, `tick` (the \
          control law: `ν̇` ({nu} entries) and `ε` ({eps}) in, {total} torques out, a `Status`), \
-         `track_tick` (the object-tracking wrapper); `TickState`, `State`, `Matrices`.\n\
+         `track_tick` (the object-tracking wrapper), `impedance_tick` (De Pascali et al.'s impedance \
+         law); `TickState`, `State`, `Matrices`.\n\
          - `MODEL` (the resolved pair: joints, frames, lumped inertias, `home`), `NAME`, `DOFS`, \
          `INPUT_HASH`, `Kernels` (the pair type: `coopdyn_runtime::closed_chain::Pair`, \
          `PairKernels`).\n\n\
@@ -207,6 +214,22 @@ pub(super) fn readme(info: &Info, generated: &Generated, runtime: &RuntimeSource
             })
             .collect();
         s.push_str(&format!("| `{k}` | {} |\n", counts.join(" | ")));
+    }
+    if let Some(base) = &pair.base {
+        s.push_str(&format!(
+            "\n**Moving base** (pair.toml `[base]`, kind `{kind}`, {mass} kg with the arms' fixed \
+             links): every world-frame kernel above works in the base body frame, with the base \
+             at the identity pose and at rest (`MODEL.base` has its pose at `home`). The \
+             closed-chain layer of this runtime does not yet model the base's motion: \
+             `ClosedChain::tick` and `track_tick` compute the tick of the arms on a base held \
+             still in that frame; the floating kernels give the base coupling.\n",
+            kind = match base.kind {
+                crate::model::BaseKind::Fixed => "fixed",
+                crate::model::BaseKind::FreeFloating => "free_floating",
+                crate::model::BaseKind::FreeFlying => "free_flying",
+            },
+            mass = base.lumped.mass,
+        ));
     }
     s.push_str(&format!(
         "\n## Example\n\n\
