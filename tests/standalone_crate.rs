@@ -130,18 +130,11 @@ fn check_pair(name: &str, target: &Path) {
         &["doc", "--no-deps"],
         &[("RUSTDOCFLAGS", "-D warnings")],
     );
-    let lib = format!("{}_kernels", name);
-    let page = target
-        .join("doc")
-        .join(&lib)
-        .join(name)
-        .join("arm1")
-        .join("fn.mass_matrix.html");
-    let html = std::fs::read_to_string(&page).unwrap_or_else(|e| panic!("{}: {e}", page.display()));
-    assert!(
-        html.contains("U eq. 2") && html.contains("Operation count"),
-        "{}: the kernel's equation and operation count",
-        page.display()
+    check_kernel_pages(
+        &target
+            .join("doc")
+            .join(format!("{name}_kernels"))
+            .join(name),
     );
     if std::env::var("COOPDYN_STANDALONE_STD").is_ok_and(|v| v == "1") {
         cargo(
@@ -152,6 +145,41 @@ fn check_pair(name: &str, target: &Path) {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every kernel's rustdoc page (each `fn.*.html` of the arm, chain and object modules) shows its
+/// operation count, and the dynamics kernels their equation.
+fn check_kernel_pages(module: &Path) {
+    let mut pages = 0;
+    for entry in std::fs::read_dir(module).unwrap_or_else(|e| panic!("{}: {e}", module.display())) {
+        let dir = entry.unwrap().path();
+        let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+        if !dir.is_dir()
+            || !["arm", "chain", "object"]
+                .iter()
+                .any(|p| name.starts_with(p))
+        {
+            continue;
+        }
+        for page in std::fs::read_dir(&dir).unwrap() {
+            let page = page.unwrap().path();
+            let file = page.file_name().unwrap().to_string_lossy().into_owned();
+            if !(file.starts_with("fn.") && file.ends_with(".html")) {
+                continue;
+            }
+            let html = std::fs::read_to_string(&page).unwrap();
+            assert!(
+                html.contains("Operation count"),
+                "{}: no operation count",
+                page.display()
+            );
+            if ["fn.mass_matrix.html", "fn.bias.html"].contains(&file.as_str()) {
+                assert!(html.contains("U eq. 2"), "{}: no equation", page.display());
+            }
+            pages += 1;
+        }
+    }
+    assert!(pages >= 20, "{}: {pages} kernel pages", module.display());
 }
 
 #[test]
