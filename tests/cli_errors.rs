@@ -195,7 +195,7 @@ fn eval_wrong_shape_and_unknown_or_missing_keys() {
     );
     eval_fails(
         &format!("{{\"states\":[{{\"q\":{qs},\"qd\":{z},\"tua\":{z}}}]}}"),
-        "state 0: unknown key \"tua\" (known keys: q, qd, nu_dot, eps, tau, h_sigma, h_x, h_int_d)",
+        "state 0: unknown key \"tua\" (known keys: q, qd, nu_dot, eps, tau, h_sigma, h_x, h_int_d, base_p, base_R, base_v, f_b, base_acc_d)",
     );
     eval_fails(
         &format!(
