@@ -41,6 +41,11 @@ fn workspace_ticks(name: &str) -> Option<String> {
         };
     }
     bundled_pairs!(pair);
+    // The pairs on a moving base: their crates' example runs the fixed layer's ticks (the base
+    // held still) too.
+    pair!("pair-swain_morris", swain_morris);
+    pair!("pair-space_ur5", space_ur5);
+    pair!("pair-space_tri", space_tri);
     None
 }
 

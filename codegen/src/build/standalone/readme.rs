@@ -220,9 +220,12 @@ pub(super) fn readme(info: &Info, generated: &Generated, runtime: &RuntimeSource
             "\n**Moving base** (pair.toml `[base]`, kind `{kind}`, {mass} kg with the arms' fixed \
              links): every world-frame kernel above works in the base body frame, with the base \
              at the identity pose and at rest (`MODEL.base` has its pose at `home`). The \
-             closed-chain layer of this runtime does not yet model the base's motion: \
-             `ClosedChain::tick` and `track_tick` compute the tick of the arms on a base held \
-             still in that frame; the floating kernels give the base coupling.\n",
+             moving-base layer is `MovingChain` \
+             (`coopdyn_runtime::closed_chain::moving_base::MovingChain`: `state`, `tick`, \
+             `track_tick`, the base's pose and twist among the inputs) with `MovingMatrices`, \
+             the generalised model in `[v_b; q̇]`; a firmware loop on this pair calls \
+             `MovingChain::track_tick`. `ClosedChain` computes the tick of the arms on a base \
+             held still at the identity pose.\n",
             kind = match base.kind {
                 crate::model::BaseKind::Fixed => "fixed",
                 crate::model::BaseKind::FreeFloating => "free_floating",
