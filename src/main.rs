@@ -76,7 +76,7 @@ enum Command {
         /// Standard deviation of white joint-torque noise (N m), seeded.
         #[arg(long, default_value_t = 0.0)]
         torque_noise: f64,
-        /// For a pair with a moving [base]: run it welded, floating or thruster-driven
+        /// For a pair with a moving `[base]`: run it welded, floating or thruster-driven
         /// (default: its pair.toml kind).
         #[arg(long, value_parser = ["fixed", "free_floating", "free_flying"])]
         base: Option<String>,

@@ -85,7 +85,7 @@ pub fn chain_flags() -> Vec<(u32, &'static str)> {
         .collect()
 }
 
-/// The description of a chain flag (`None`: not in [`FLAG_DOCS`]).
+/// The description of a chain flag (`None`: not in `FLAG_DOCS`).
 pub fn flag_doc(name: &str) -> Option<&'static str> {
     FLAG_DOCS.iter().find(|(n, _)| *n == name).map(|(_, d)| *d)
 }

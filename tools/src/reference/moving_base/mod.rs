@@ -215,8 +215,8 @@ pub(crate) fn check_base_state(planar: bool, base: &BaseState) -> Result<(), Ref
 
 /// The arm as mounted in the world at the current base pose: `base_pose` replaced by
 /// `world <- base_link = (world <- base) ∘ (base <- base_link)`, so that the fixed-base reference
-/// functions ([`forward_kinematics`](super::forward_kinematics), [`jacobian`](super::jacobian),
-/// [`rnea`](super::rnea), …) give world quantities for the arm on the base at `base` (the base
+/// functions ([`forward_kinematics`](super::forward_kinematics), [`jacobian`](super::jacobian()),
+/// [`rnea`](super::rnea()), …) give world quantities for the arm on the base at `base` (the base
 /// twist is ignored).
 pub fn world_arm(arm: &ArmModel, base: &BaseState) -> ArmModel {
     let rb = base.rot_matrix();
