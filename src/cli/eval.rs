@@ -1,9 +1,23 @@
 //! `coopdyn eval --pair NAME`: the inspection interface tools outside Rust cross-check against.
+//!
+//! The input is read and the output written one state at a time ([`evaluate_stream`]): peak
+//! memory does not depend on the number of states.
 
 use coopdyn_runtime::kernels::ArmKernels;
 use coopdyn_tools::registry::{BaseInputs, PairEntry};
+use serde::de::DeserializeSeed;
 use serde_json::{Map, Value, json};
-use std::io::Read;
+use std::cell::RefCell;
+use std::io::{Read, Write};
+
+#[macro_use]
+mod parse;
+mod stream;
+#[cfg(test)]
+mod tests;
+
+use parse::{Capture, Utf8Checked};
+use stream::{BLOCK, Document, Failures, Stream};
 
 fn rows(flat: &[f64], cols: usize) -> Value {
     Value::Array(flat.chunks(cols).map(|r| json!(r)).collect())
@@ -258,8 +272,19 @@ fn check_keys(obj: &Map<String, Value>, known: &[&str], what: &str) -> Result<()
     }
 }
 
-/// The path of the first non-finite number of an output (`serde_json` writes NaN and ±∞ as
-/// `null`, which would pass silently).
+/// Whether an output holds a non-finite number: `serde_json` writes NaN and ±∞ as `null`, which
+/// would pass silently. (No allocation: [`first_non_finite`] builds the path only on failure.)
+fn has_null(v: &Value) -> bool {
+    match v {
+        Value::Null => true,
+        Value::Array(items) => items.iter().any(has_null),
+        Value::Object(map) => map.values().any(has_null),
+        _ => false,
+    }
+}
+
+/// The path of the first non-finite number of an output (`.arms[0].C[0]`), in the order
+/// [`has_null`] visits them.
 fn first_non_finite(v: &Value, path: &mut String) -> bool {
     match v {
         Value::Null => true,
@@ -285,76 +310,117 @@ fn first_non_finite(v: &Value, path: &mut String) -> bool {
     }
 }
 
-/// Evaluates `input` (the JSON text) for `pair`; the output JSON text.
-pub fn evaluate(cc: &dyn PairEntry, input: &str) -> Result<String, String> {
-    let pair = cc.kernels();
-    let doc: Value =
-        serde_json::from_str(input).map_err(|e| format!("stdin is not valid JSON: {e}"))?;
-    let shape = "the input must be an object {\"states\": [{\"q\": [...], \"qd\": [...]}, ...]}";
-    let states = doc.get("states").and_then(Value::as_array).ok_or(shape)?;
-    check_keys(doc.as_object().ok_or(shape)?, &["states"], "the input")?;
-    let arms: Vec<&dyn ArmKernels> = (0..pair.model().arms.len())
-        .filter_map(|i| pair.arm(i))
-        .collect();
-    let dofs: Vec<usize> = arms.iter().map(|a| a.dof()).collect();
-    let total: usize = dofs.iter().sum();
-    // Each state is serialised as soon as it is computed: the output's JSON tree for a large
-    // input would take many times the memory of its text.
-    let mut text = format!(
-        "{{\"n\":{},\"pair\":{},\"states\":[",
-        json!(dofs),
-        json!(pair.name())
-    );
-    for (i, s) in states.iter().enumerate() {
-        let obj = s.as_object().ok_or_else(|| {
-            format!("state {i} must be an object {{\"q\": [...], \"qd\": [...]}}")
-        })?;
-        check_keys(obj, &STATE_KEYS, &format!("state {i}"))?;
-        let q = vector(s, i, "q", total)?;
-        let qd = vector(s, i, "qd", total)?;
-        let mut at = 0;
-        let mut arm_out = Vec::new();
-        for (arm, &n) in arms.iter().zip(&dofs) {
-            arm_out.push(
-                arm_values(*arm, &q[at..at + n], &qd[at..at + n])
-                    .map_err(|e| format!("state {i}: {e}"))?,
-            );
-            at += n;
-        }
-        let mut entry = closed_chain_values(cc, s, i, &q, &qd)?;
-        // On a moving base the arms' tip pose, J, J̇q̇ and C are the world's at the base state.
-        if let Some(Value::Array(world)) = entry.remove("arms_world") {
-            for (arm, w) in arm_out.iter_mut().zip(world) {
-                if let (Value::Object(a), Value::Object(w)) = (arm, w) {
-                    a.extend(w);
-                }
+/// The pair's arms and their sizes, looked up once.
+struct Layout {
+    arms: Vec<&'static dyn ArmKernels>,
+    dofs: Vec<usize>,
+    total: usize,
+}
+
+impl Layout {
+    fn of(cc: &dyn PairEntry) -> Layout {
+        let pair = cc.kernels();
+        let arms: Vec<&'static dyn ArmKernels> = (0..pair.model().arms.len())
+            .filter_map(|i| pair.arm(i))
+            .collect();
+        let dofs: Vec<usize> = arms.iter().map(|a| a.dof()).collect();
+        let total = dofs.iter().sum();
+        Layout { arms, dofs, total }
+    }
+}
+
+/// The output entry of state `i` (its input `s`), or the message naming the state.
+fn state_entry(cc: &dyn PairEntry, layout: &Layout, i: usize, s: &Value) -> Result<Value, String> {
+    let obj = s
+        .as_object()
+        .ok_or_else(|| format!("state {i} must be an object {{\"q\": [...], \"qd\": [...]}}"))?;
+    check_keys(obj, &STATE_KEYS, &format!("state {i}"))?;
+    let q = vector(s, i, "q", layout.total)?;
+    let qd = vector(s, i, "qd", layout.total)?;
+    let mut at = 0;
+    let mut arm_out = Vec::with_capacity(layout.arms.len());
+    for (arm, &n) in layout.arms.iter().zip(&layout.dofs) {
+        arm_out.push(
+            arm_values(*arm, &q[at..at + n], &qd[at..at + n])
+                .map_err(|e| format!("state {i}: {e}"))?,
+        );
+        at += n;
+    }
+    let mut entry = closed_chain_values(cc, s, i, &q, &qd)?;
+    // On a moving base the arms' tip pose, J, J̇q̇ and C are the world's at the base state.
+    if let Some(Value::Array(world)) = entry.remove("arms_world") {
+        for (arm, w) in arm_out.iter_mut().zip(world) {
+            if let (Value::Object(a), Value::Object(w)) = (arm, w) {
+                a.extend(w);
             }
         }
-        entry.insert("arms".into(), Value::Array(arm_out));
-        let entry = Value::Object(entry);
-        let mut path = String::new();
-        if first_non_finite(&entry, &mut path) {
-            return Err(format!(
-                "state {i}: the output {} is not a finite number (inputs too large?)",
-                path.trim_start_matches('.')
-            ));
-        }
-        if i > 0 {
-            text.push(',');
-        }
-        text.push_str(&serde_json::to_string(&entry).map_err(|e| e.to_string())?);
     }
-    text.push_str("]}");
-    Ok(text)
+    entry.insert("arms".into(), Value::Array(arm_out));
+    let entry = Value::Object(entry);
+    if has_null(&entry) {
+        let mut path = String::new();
+        first_non_finite(&entry, &mut path);
+        return Err(format!(
+            "state {i}: the output {} is not a finite number (inputs too large?)",
+            path.trim_start_matches('.')
+        ));
+    }
+    Ok(entry)
+}
+
+/// Evaluates the JSON states read from `input` for `cc` and writes the output document to
+/// `out`, one state at a time: memory does not grow with the number of states. On an error the
+/// message is returned (the one a whole-document reading gave, see [`Failures`]) and `out` holds
+/// the blocks written before it (nothing for an error within the first [`BLOCK`] bytes of
+/// output), never the closing `]}`.
+pub fn evaluate_stream(
+    cc: &dyn PairEntry,
+    input: &mut dyn Read,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    let capture = RefCell::new(Capture::new());
+    let mut reader = Utf8Checked::new(input, Some(&capture));
+    let mut stream = Stream {
+        cc,
+        layout: Layout::of(cc),
+        out,
+        buf: Vec::with_capacity(2 * BLOCK),
+        capture: &capture,
+        failures: Failures::default(),
+    };
+    let parsed = {
+        let mut de = serde_json::Deserializer::from_reader(&mut reader);
+        Document(&mut stream)
+            .deserialize(&mut de)
+            .and_then(|()| de.end())
+    };
+    if let Err(e) = parsed
+        && !e.is_io()
+    {
+        let e = capture.borrow().reparse().unwrap_or(e);
+        stream.failures.syntax = Some(format!("stdin is not valid JSON: {e}"));
+        // Invalid UTF-8 after the syntax error is still reported as such.
+        reader.capture = None;
+        let _ = std::io::copy(&mut reader, &mut std::io::sink());
+    }
+    // The reader's own error (serde_json may add a position to it, or not pass it on).
+    if let Some((_, message)) = &reader.failed {
+        stream.failures.read = Some(format!("cannot read stdin: {message}"));
+    }
+    if !stream.failures.any() {
+        stream.buf.extend_from_slice(b"]}\n");
+        stream.flush();
+    }
+    match stream.failures.message() {
+        Some(message) => Err(message),
+        None => Ok(()),
+    }
 }
 
 /// `coopdyn eval --pair NAME`: JSON states on stdin, the values on stdout.
 pub fn run(name: &str) -> Result<(), String> {
     let cc = super::find_pair(name)?;
-    let mut input = String::new();
-    std::io::stdin()
-        .read_to_string(&mut input)
-        .map_err(|e| format!("cannot read stdin: {e}"))?;
-    let text = evaluate(cc, &input)?;
-    super::print_line(&text)
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    evaluate_stream(cc, &mut stdin.lock(), &mut stdout.lock())
 }
