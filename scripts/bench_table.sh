@@ -102,15 +102,11 @@ ns_of() { # FILE NAME: the value of a `<NAME> <value> ns` line
   awk -v n="$2" 'NF >= 3 && $NF == "ns" { line = $0; sub(/[ \t]+[^ \t]+[ \t]+ns[ \t]*$/, "", line)
     if (line == n) { print $(NF - 1); exit } }' "$1"
 }
-# JOIN HERE, coopdyn side (not written yet): coopdyn's free-floating two-arm tick, the counterpart
-# of track_tick on the moving base, is to appear as a `coopdyn bench --pair PAIR` part line
-# `<COOPDYN_MOVING_PART> <value> ns`. Until that part exists the coopdyn cell says so; nothing is
-# estimated or borrowed from the fixed-base tick. Since ab38129 `coopdyn bench --pair space_ur5`
-# times MovingChain::track_tick as its latency lines (`p50 <v> ns`): COOPDYN_MOVING_PART=p50 joins
-# that (one clock reading per tick, not the best-of-batches mean of the other rows: say so if
-# used). The proper join is a TimedPart for the moving tick in `coopdyn bench --table`'s own
-# interleaved measurement (and this lookup can go).
-moving_part=${COOPDYN_MOVING_PART:-free_floating_tick}
+# coopdyn's free-floating tick (MovingChain::track_tick with a free-floating base, the counterpart
+# of Pinocchio's free-floating tick) is the `coopdyn bench --pair PAIR` part line
+# `moving.track_tick.free_floating <value> ns` (mean of a batch, best of 15, as the table's rows;
+# the table itself has the moving-base rows of every kind and their ratio to ur5_pair's tick).
+moving_part=${COOPDYN_MOVING_PART:-moving.track_tick.free_floating}
 for pair in ${moving[@]+"${moving[@]}"}; do
   f=$tmp/$pair.moving.txt
   pin_ns=$(ns_of "$f" "free-floating tick (inverse-dynamics form)")

@@ -101,6 +101,9 @@ pub struct BaseCoupling<const N: usize> {
     pub first_moment: [f64; 3],
     /// Their rotational inertia about the base origin.
     pub inertia: [[f64; 3]; 3],
+    /// The arm's joint-space inertia `D(q)` (N×N, the joint block `H_qq`; equal to
+    /// [`Arm::mass_matrix`] to rounding, computed from the same composites as `momentum`).
+    pub mass_matrix: [[f64; N]; N],
 }
 
 /// The kernels of an arm on a moving base (generated for pairs with a moving `[base]`): the
@@ -117,6 +120,6 @@ pub trait FloatingArm<const N: usize>: Arm<N> {
         qdd: &[f64; N],
         base: &BaseMotion,
     ) -> ([f64; N], [f64; 6]);
-    /// The momentum columns `H_bq` and the composite inertia of the moving bodies.
+    /// The momentum columns `H_bq`, the composite inertia of the moving bodies and `D(q)`.
     fn base_coupling_trig(q: &[f64; N], t: &Trig<N>) -> BaseCoupling<N>;
 }

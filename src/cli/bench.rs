@@ -169,6 +169,18 @@ pub fn run(name: &str, opts: &Options) -> Result<(), String> {
         let t = ns_per_call(cc, part, &states)?;
         print_line(&format!("{:<30} {:>10.1} ns", part.name(), t))?;
     }
+    if let Some(kind) = cc.base_kind() {
+        print_line("")?;
+        print_line(&format!(
+            "# the moving-base tick (MovingChain; the pair's base is {}, every kind timed: the \
+             base at its [base] pose with a small twist; mean of a batch, best of 15)",
+            kind.name()
+        ))?;
+        for part in TimedPart::moving_parts() {
+            let t = ns_per_call(cc, part, &states)?;
+            print_line(&format!("{:<38} {:>10.1} ns", part.name(), t))?;
+        }
+    }
     if let Some((c, rust)) = c_tick_ns(name, &states)? {
         print_line("")?;
         print_line(&format!(

@@ -5,11 +5,21 @@
 
 use super::bench::{Latency, Options, SEED, c_tick_ns, ns_per_call, ops};
 use super::print_line;
+use coopdyn_runtime::model::BaseKind;
+use coopdyn_tools::registry::timing::moving::MovingPart;
 use coopdyn_tools::registry::{ArmKernel, TimedPart, closed_state_ring};
 use std::collections::BTreeMap;
 
 /// Rounds of the interleaved full-tick measurement (each one `ns_per_call`, best of 15 batches).
 const TICK_ROUNDS: usize = 5;
+
+/// The base kinds a moving pair's tick is timed with (its own and the others: the kinematics and
+/// the tree are the same, only the control law differs).
+const BASE_KINDS: [BaseKind; 3] = [
+    BaseKind::Fixed,
+    BaseKind::FreeFloating,
+    BaseKind::FreeFlying,
+];
 
 /// Timings of the Pinocchio baseline (`pin_tick` output: `name   value ns` lines).
 #[derive(Clone, Debug, Default)]
@@ -130,9 +140,22 @@ pub fn run(
     // The C ABI's tick (and the Rust tick on its compact ring) in the same rounds.
     let mut best_tick = vec![f64::INFINITY; order.len()];
     let mut best_c: Vec<Option<(f64, f64)>> = vec![None; order.len()];
+    // The moving-base firmware tick of the pairs with a moving [base], every kind, same rounds.
+    let mut best_moving: Vec<BTreeMap<&'static str, f64>> = vec![BTreeMap::new(); order.len()];
     for _ in 0..TICK_ROUNDS {
         for (i, cc) in order.iter().enumerate() {
             best_tick[i] = best_tick[i].min(ns_per_call(*cc, TimedPart::TrackTick, &rings[i])?);
+            if cc.base_kind().is_some() {
+                for kind in BASE_KINDS {
+                    let part = TimedPart::Moving {
+                        kind,
+                        part: MovingPart::TrackTick,
+                    };
+                    let t = ns_per_call(*cc, part, &rings[i])?;
+                    let e = best_moving[i].entry(kind.name()).or_insert(f64::INFINITY);
+                    *e = e.min(t);
+                }
+            }
             if let Some((c, rust)) = c_tick_ns(cc.model().name, &rings[i])? {
                 let (bc, br) = best_c[i].unwrap_or((f64::INFINITY, f64::INFINITY));
                 best_c[i] = Some((bc.min(c), br.min(rust)));
@@ -140,8 +163,13 @@ pub fn run(
         }
     }
     let mut c_ratios = Vec::new();
-    for (((cc, states), &best), &c_tick) in
-        order.into_iter().zip(&rings).zip(&best_tick).zip(&best_c)
+    let mut moving_rows = Vec::new();
+    for ((((cc, states), &best), &c_tick), moving) in order
+        .into_iter()
+        .zip(&rings)
+        .zip(&best_tick)
+        .zip(&best_c)
+        .zip(&best_moving)
     {
         let pair = cc.kernels();
         let name = cc.model().name;
@@ -271,6 +299,23 @@ pub fn run(
             opts.iterations, lat.p50, lat.p99, lat.max
         ))?;
         ticks.push((name.to_string(), tt));
+        if cc.base_kind().is_some() {
+            for kind in BASE_KINDS {
+                for part in [MovingPart::State, MovingPart::Control] {
+                    let p = TimedPart::Moving { kind, part };
+                    let t = ns_per_call(cc, p, states)?;
+                    print_line(&format!("| {} | – | {t:.1} | | |", p.name()))?;
+                }
+            }
+            for kind in BASE_KINDS {
+                let t = moving.get(kind.name()).copied().unwrap_or(f64::NAN);
+                print_line(&format!(
+                    "| **moving-base tick (MovingChain::track_tick), {} base** | – | **{t:.1}** | | |",
+                    kind.name()
+                ))?;
+                moving_rows.push((name, kind, t, cc.dofs()));
+            }
+        }
     }
     if !c_ratios.is_empty() {
         print_line("")?;
@@ -290,6 +335,31 @@ pub fn run(
             print_line(&format!(
                 "Full tick relative to ur5_pair's (target for the 7-joint pair: ≤ 1.6×): {}.",
                 rel.join(", ")
+            ))?;
+        }
+        let moving: Vec<String> = moving_rows
+            .iter()
+            .map(|(n, kind, t, dofs)| {
+                // Issue 13's targets are for two 6-joint arms: free-floating ≤ 1.6×,
+                // free-flying ≤ 1.8× the fixed ur5_pair tick.
+                let target = match kind {
+                    BaseKind::FreeFloating => Some(1.6),
+                    BaseKind::FreeFlying => Some(1.8),
+                    BaseKind::Fixed => None,
+                }
+                .filter(|_| dofs.as_slice() == [6, 6]);
+                let r = t / six;
+                let verdict = target.map_or_else(String::new, |x| {
+                    format!(" ({} ≤ {x}×)", if r <= x { "meets" } else { "misses" })
+                });
+                format!("{n} {} {r:.2}×{verdict}", kind.name())
+            })
+            .collect();
+        if !moving.is_empty() {
+            print_line("")?;
+            print_line(&format!(
+                "Moving-base tick relative to ur5_pair's full tick: {}.",
+                moving.join(", ")
             ))?;
         }
     }

@@ -75,6 +75,7 @@ const TOOLS_FILES: &[(&str, &str)] = sources!("tools":
     "src/registry/moving.rs",
     "src/registry/timing.rs",
     "src/registry/timing/inputs.rs",
+    "src/registry/timing/moving.rs",
     "src/sim/de_pascali.rs",
     "src/sim/mod.rs",
     "src/sim/moving.rs",

@@ -69,6 +69,9 @@ pub struct BaseCoupling {
     /// The composite inertia of all the arm's moving bodies about the base origin (its `m` is a
     /// constant): the arm's share of the base block `H_bb`.
     pub inertia: BodyInertia,
+    /// The arm's joint-space inertia `D(q)` ([`mass_matrix`], the same composites): the joint
+    /// block `H_qq`, with which the moving-base law turns a base acceleration into torques.
+    pub mass_matrix: Vec<Vec<Expr>>,
 }
 
 /// [`BaseCoupling`]: the composite inertias of [`mass_matrix`], each momentum taken straight
@@ -89,5 +92,6 @@ pub fn base_coupling(arm: &Arm, kin: &Kinematics) -> BaseCoupling {
     BaseCoupling {
         momentum,
         inertia: composite[0].to_parent(&first.rot, &first.pos),
+        mass_matrix: mass_matrix(arm, kin),
     }
 }

@@ -79,7 +79,7 @@ pub fn floating_code(arm: &Arm, index: usize) -> FloatingCode {
             name: "base_coupling_trig",
             doc: vec![
                 format!(
-                    "Arm {arm_no}'s coupling with the moving base (SPEC.md §6), composite-rigid-body algorithm, base axes, about the base origin: the momentum columns `H_bq` (6×{n}, column `k` = `[p; L]` of the bodies `k..{n}` per unit `q̇_k`), and the first moment `h = m c` (3) and rotational inertia `I_o` (3×3) of all the arm's moving bodies (mass `MOVING_MASS`): the arm's share of `H_bb`."
+                    "Arm {arm_no}'s coupling with the moving base (SPEC.md §6), composite-rigid-body algorithm, base axes, about the base origin: the momentum columns `H_bq` (6×{n}, column `k` = `[p; L]` of the bodies `k..{n}` per unit `q̇_k`), and the first moment `h = m c` (3) and rotational inertia `I_o` (3×3) of all the arm's moving bodies (mass `MOVING_MASS`): the arm's share of `H_bb`; and the arm's joint-space inertia `D` ({n}×{n}, the same composites, `H_qq`)."
                 ),
                 mount,
                 trig,
@@ -91,6 +91,10 @@ pub fn floating_code(arm: &Arm, index: usize) -> FloatingCode {
                 (
                     Shape::Matrix(3, 3),
                     coupling.inertia.io.0.iter().flatten().copied().collect(),
+                ),
+                (
+                    Shape::Matrix(n, n),
+                    coupling.mass_matrix.iter().flatten().cloned().collect(),
                 ),
             ],
         },
@@ -131,8 +135,9 @@ pub fn floating_code(arm: &Arm, index: usize) -> FloatingCode {
                 q: &[f64; #dof],
                 t: &::coopdyn_runtime::arm::Trig<#dof>,
             ) -> ::coopdyn_runtime::arm::BaseCoupling<#dof> {
-                let (momentum, first_moment, inertia) = base_coupling_trig(q, &t.sin, &t.cos);
-                ::coopdyn_runtime::arm::BaseCoupling { momentum, first_moment, inertia }
+                let (momentum, first_moment, inertia, mass_matrix) =
+                    base_coupling_trig(q, &t.sin, &t.cos);
+                ::coopdyn_runtime::arm::BaseCoupling { momentum, first_moment, inertia, mass_matrix }
             }
         }
     };

@@ -388,6 +388,23 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         }
     }
 
+    /// [`Self::solve_task`] for `C` right-hand sides (the columns of `b`); with the square LU the
+    /// columns are solved side by side ([`Lu::solve_columns`]), bit-identical to one solve each.
+    pub fn solve_task_columns<const C: usize>(&self, b: &SMatrix<f64, M, C>) -> SMatrix<f64, N, C> {
+        match &self.factor {
+            Factor::Square(lu) => lu.solve_columns(&SMatrix::<f64, N, C>::from_fn(|i, c| {
+                if i < M { b[(i, c)] } else { 0.0 }
+            })),
+            _ => {
+                let mut out = SMatrix::<f64, N, C>::zeros();
+                for c in 0..C {
+                    out.set_column(c, &self.solve_task(&b.column(c).into_owned()));
+                }
+                out
+            }
+        }
+    }
+
     /// `J⁺ b + Z ξ`: the joint accelerations of the inverse-dynamics law for a task acceleration
     /// `b` and null-space accelerations `ξ` (one redundant joint: a single pass,
     /// [`NullLu::solve_min_norm_plus`]).

@@ -322,67 +322,31 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> PairEntry for Moving
     ) -> Result<FormationEval, String> {
         self.fixed.evaluate_formation(q, qd, h_sigma, h_x_and_int_d)
     }
-    /// The moving-base firmware tick ([`MovingChain::track_tick`]) with the pair's base kind, the
-    /// base at its `[base] pose` moving with a fixed small twist (a rigid motion of the whole
-    /// chain: the ring's states stay closure-consistent).
+    /// The moving-base firmware tick ([`MovingChain::track_tick`]) with the pair's base kind, on
+    /// the set-up of [`timing::moving`](super::timing::moving) (the base at its `[base] pose`
+    /// with a small twist).
     fn bench_tick(&self, states: &[ClosedState], iterations: usize) -> Result<Vec<f64>, String> {
-        use super::timing::inputs::{BENCH_CONFIG, BENCH_DT, bench_gains};
-        use coopdyn_runtime::closed_chain::TrackingState;
-        use coopdyn_runtime::closed_chain::moving_base::BaseCommand;
+        use super::timing::moving::{MovingBench, MovingScratch, moving_track_tick};
         use std::hint::black_box;
         use std::time::Instant;
         let ring = super::tick_inputs::<P, M, NA>(states)?;
         let kind = P::BASE.kind;
-        let pose = P::BASE.pose;
-        let base = BaseState::<M> {
-            p: pose.xyz,
-            rot: pose.rot,
-            twist: SVector::from_fn(|i, _| 0.01 * (i as f64 + 1.0)),
-        };
-        let gains = bench_gains::<M>();
-        let command = BaseCommand {
-            reference: coopdyn_runtime::closed_chain::ObjectReference {
-                p: pose.xyz,
-                rot: pose.rot,
-                twist: SVector::zeros(),
-                accel: SVector::zeros(),
-            },
-            gains,
-        };
-        let mut ts = TrackingState::default();
-        let (mut tau, mut f_b) = (P::Joints::ZERO, SVector::<f64, M>::zeros());
-        let mut tick =
-            |s: &super::TickInputs<P, M, NA>, tau: &mut P::Joints, f_b: &mut SVector<f64, M>| {
-                MovingChain::<P, M, NA>::track_tick(
-                    black_box(&s.q),
-                    black_box(&s.qd),
-                    black_box(&base),
-                    kind,
-                    black_box(&s.reference),
-                    &command,
-                    black_box(&s.eps_d),
-                    &gains,
-                    BENCH_DT,
-                    &mut ts,
-                    &BENCH_CONFIG,
-                    tau,
-                    f_b,
-                )
-            };
+        let b = MovingBench::<M>::of::<P, NA>();
+        let mut scratch = MovingScratch::<P, M, NA>::default();
         for s in ring.iter() {
-            let st = tick(s, &mut tau, &mut f_b);
+            let st = moving_track_tick(&b, kind, s, &mut scratch);
             if st.is_fatal() {
                 return Err(format!("a benchmark state takes the fatal path: {st}"));
             }
         }
         for s in ring.iter().cycle().take(ring.len().max(1000)) {
-            let _ = black_box(tick(s, &mut tau, &mut f_b));
+            let _ = black_box(moving_track_tick(&b, kind, s, &mut scratch));
         }
         let mut out = Vec::with_capacity(iterations);
         for s in ring.iter().cycle().take(iterations) {
             let t0 = Instant::now();
-            let st = tick(s, &mut tau, &mut f_b);
-            let _ = black_box((st, &tau, &f_b));
+            let st = moving_track_tick(&b, kind, s, &mut scratch);
+            let _ = black_box((st, &scratch.tau, &scratch.f_b));
             out.push(t0.elapsed().as_nanos() as f64);
         }
         Ok(out)
@@ -393,6 +357,12 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> PairEntry for Moving
         states: &[ClosedState],
         iterations: u64,
     ) -> Result<Duration, String> {
-        self.fixed.time_part(part, states, iterations)
+        match part {
+            TimedPart::Moving { kind, part } => {
+                let ring = super::tick_inputs::<P, M, NA>(states)?;
+                super::timing::moving::time_moving_part::<P, M, NA>(part, kind, &ring, iterations)
+            }
+            part => self.fixed.time_part(part, states, iterations),
+        }
     }
 }

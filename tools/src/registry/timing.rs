@@ -14,6 +14,7 @@ use coopdyn_runtime::closed_chain::{
 use std::hint::black_box;
 
 pub(crate) mod inputs;
+pub mod moving;
 pub use inputs::{
     BENCH_CONFIG, BENCH_DT, BENCH_IMPEDANCE, TickInputs, bench_gains, closed_state_ring,
     tick_inputs,
@@ -107,6 +108,15 @@ pub enum TimedPart {
     TrackTick,
     /// `ClosedChain::impedance_tick` (De Pascali's impedance + allocator on the arms).
     ImpedanceTick,
+    /// A part of the moving-base tick with the base moving as `kind` (pairs with a moving
+    /// `[base]` only; see [`moving`]).
+    Moving {
+        /// How the base moves (any kind on any moving pair: the kinematics and the tree are
+        /// the same, only the control law differs).
+        kind: coopdyn_runtime::model::BaseKind,
+        /// Which part.
+        part: moving::MovingPart,
+    },
 }
 
 impl TimedPart {
@@ -123,7 +133,29 @@ impl TimedPart {
         TimedPart::ImpedanceTick,
     ];
 
-    /// A short name (`arm1.mass_matrix`, `state`, `track_tick`, ...).
+    /// The moving-base parts (pairs with a moving `[base]`), every base kind, in tick order.
+    pub fn moving_parts() -> Vec<TimedPart> {
+        use coopdyn_runtime::model::BaseKind;
+        use moving::MovingPart;
+        let mut out = Vec::new();
+        for part in [
+            MovingPart::State,
+            MovingPart::Control,
+            MovingPart::TrackTick,
+        ] {
+            for kind in [
+                BaseKind::Fixed,
+                BaseKind::FreeFloating,
+                BaseKind::FreeFlying,
+            ] {
+                out.push(TimedPart::Moving { kind, part });
+            }
+        }
+        out
+    }
+
+    /// A short name (`arm1.mass_matrix`, `state`, `track_tick`,
+    /// `moving.track_tick.free_floating`, ...).
     pub fn name(self) -> String {
         match self {
             TimedPart::Arm { arm, kernel } => format!("arm{}.{}", arm + 1, kernel.name()),
@@ -136,6 +168,7 @@ impl TimedPart {
             TimedPart::Tick => "tick".into(),
             TimedPart::TrackTick => "track_tick".into(),
             TimedPart::ImpedanceTick => "impedance_tick".into(),
+            TimedPart::Moving { kind, part } => format!("moving.{}.{}", part.name(), kind.name()),
         }
     }
 }
@@ -220,6 +253,13 @@ pub(super) fn time_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
     iterations: u64,
 ) -> Result<Duration, String> {
     Ok(match part {
+        TimedPart::Moving { kind, .. } => {
+            return Err(format!(
+                "the moving-base part {} is for pairs with a moving [base] (this one is fixed; a {} base needs one)",
+                part.name(),
+                kind.name()
+            ));
+        }
         TimedPart::Arm { arm, kernel } => {
             let mut v = TimeArm {
                 arm,
@@ -257,7 +297,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> Default for PartScratch<P,
 /// One call of a tick-level `part` (not the per-arm kernels) on the ring entry `s`, its whole
 /// result passed to `black_box`: the one definition of what each part runs, shared by
 /// `time_part` ([`PairEntry::time_part`](crate::registry::PairEntry::time_part)) and the criterion
-/// benches. Per-arm parts do nothing here.
+/// benches. Per-arm and moving-base parts do nothing here.
 #[inline(always)]
 pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
     part: TimedPart,
@@ -267,7 +307,7 @@ pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
     type C<P, const M: usize, const NA: usize> = Cc<P, M, NA>;
     let cfg = BENCH_CONFIG;
     match part {
-        TimedPart::Arm { .. } => {}
+        TimedPart::Arm { .. } | TimedPart::Moving { .. } => {}
         TimedPart::State => {
             black_box(&C::<P, M, NA>::state(&s.q, &s.qd, &cfg));
         }

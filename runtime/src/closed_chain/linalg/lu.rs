@@ -88,6 +88,36 @@ impl<const N: usize> Lu<N> {
         SVector::from_fn(|i, _| x[i])
     }
 
+    /// Solve `A X = B` for `C` right-hand sides at once: each column goes through the operations
+    /// of [`Self::solve`] in the same order (bit-identical results), the columns side by side so
+    /// that one row operation serves them all.
+    pub fn solve_columns<const C: usize>(&self, b: &SMatrix<f64, N, C>) -> SMatrix<f64, N, C> {
+        let mut x: [[f64; C]; N] =
+            core::array::from_fn(|i| core::array::from_fn(|c| b[(self.perm[i], c)]));
+        for i in 0..N {
+            let mut s = x[i];
+            for j in 0..i {
+                let l = self.lu[i][j];
+                for (sc, xc) in s.iter_mut().zip(x[j].iter()) {
+                    *sc -= l * xc;
+                }
+            }
+            x[i] = s;
+        }
+        for i in (0..N).rev() {
+            let mut s = x[i];
+            for j in (i + 1..N).rev() {
+                let u = self.lu[i][j];
+                for (sc, xc) in s.iter_mut().zip(x[j].iter()) {
+                    *sc -= u * xc;
+                }
+            }
+            let d = self.lu[i][i];
+            x[i] = s.map(|v| v * d);
+        }
+        SMatrix::from_fn(|i, c| x[i][c])
+    }
+
     /// `A⁻¹`, column by column.
     pub fn inverse(&self) -> SMatrix<f64, N, N> {
         let mut out = SMatrix::<f64, N, N>::zeros();
@@ -124,6 +154,12 @@ mod tests {
             assert!((ours.pivot_ratio - ratio).abs() <= 1e-9 * ratio);
             let eye = SMatrix::<f64, $n, $n>::identity();
             assert!((ours.inverse() * m - eye).amax() < 1e-9);
+            let bs = SMatrix::<f64, $n, 3>::from_fn(|_, _| $rnd());
+            let xs = ours.solve_columns(&bs);
+            for c in 0..3 {
+                let one = ours.solve(&bs.column(c).into_owned());
+                assert_eq!(xs.column(c), one.column(0), "bit-identical to one solve per column");
+            }
         })*};
     }
 

@@ -11,7 +11,9 @@
 //!   kernel), `τ_i += J_iᵀ f_ci`, `f_b = R(w_body + Σ w_i) + Σ X_iᵀ f_ci`. Welded: `v̇_b = 0`;
 //!   free-flying: `v̇_b` commanded, `f_b` the thrust to apply; free-floating: `f_b` is affine in
 //!   `v̇_b`, `f_b(v̇_b) = f_b(0) + K v̇_b` with `K = H_bb − Σ H_bq,i J_i⁺ X_i` (M×M), so
-//!   `v̇_b = −K⁻¹ f_b(0)` and a second pass gives the torques (S eq. 42–49 by elimination).
+//!   `v̇_b = −K⁻¹ f_b(0)`; the torques are affine in `v̇_b` too, `τ_i(v̇_b) = τ_i(0) + (H_bq,iᵀ −
+//!   D_i J_i⁺ X_i) v̇_b` (`H_bq,i` and `D_i` from the arm's coupling kernel), so one floating pass
+//!   and the coupling give both (S eq. 42–49 by elimination).
 //! - Paper form ([`MovingChain::control_paper`], S eq. 24–28, 42–49, 50–60 as one system): the
 //!   base rows (`v̇_b` = 0 or commanded, or free-floating the base row of S eq. 4 with
 //!   `f_b = 0`), every tip's `X_i v̇_b + J_i q̈_i = a_i` and the null-space rows `W_i q̈_i = ξ_i`
@@ -93,33 +95,59 @@ impl<const M: usize, const NA: usize> FloatingVisitor<M> for ArmPass<'_, M, NA> 
     }
 }
 
-/// Free-floating: `Σ H_bq,i J_i⁺ X_i` (world, task) and the arms' composite inertia.
-struct Coupling<'a, const M: usize> {
+/// Free-floating: `Σ H_bq,i J_i⁺ X_i` (world, task), the arms' composite inertia, and per arm the
+/// torques per unit base acceleration, `∂τ_i/∂v̇_b = H_bq,iᵀ − D_i J_i⁺ X_i` (column `c` of it in
+/// `dtau[c]`): the floating inverse dynamics is affine in `(q̈_i, v̇_b)` with those coefficients
+/// and `q̈_i` moves by `−J_i⁺ X_i v̇_b`, so the torques at the solved `v̇_b` need no second pass.
+struct Coupling<'a, J, const M: usize> {
     frame: &'a BaseFrame,
     k: SMatrix<f64, M, M>,
     inertia: OriginInertia,
+    dtau: &'a mut [J; M],
 }
 
-impl<const M: usize> FloatingVisitor<M> for Coupling<'_, M> {
+impl<J: Flat, const M: usize> FloatingVisitor<M> for Coupling<'_, J, M> {
     #[inline(always)]
     fn arm<A: FloatingArm<N>, const N: usize, const K: usize>(
         &mut self,
-        _at: ArmAt,
+        at: ArmAt,
         s: &ArmState<N, M, K>,
     ) {
         let cp = A::base_coupling_trig(&s.q, &s.trig);
         let r = &self.frame.rot;
-        let h_bq = SMatrix::<f64, M, N>::from_fn(|row, col| {
-            let m = &cp.momentum;
+        let m = &cp.momentum;
+        // Column by column: one rotation pair per joint, one solve per base direction.
+        let mut h_bq = SMatrix::<f64, M, N>::zeros();
+        for col in 0..N {
             let p = r * Vector3::new(m[0][col], m[1][col], m[2][col]);
             let l = r * Vector3::new(m[3][col], m[4][col], m[5][col]);
-            restrict_vec::<M>(&Vector6::new(p[0], p[1], p[2], l[0], l[1], l[2]))[row]
-        });
-        let jx = SMatrix::<f64, N, M>::from_fn(|row, col| {
-            let e = SVector::<f64, M>::from_fn(|i, _| if i == col { 1.0 } else { 0.0 });
-            s.solve_task(&self.frame.transport_apply(&s.tip.p, &e))[row]
-        });
-        self.k += h_bq * jx;
+            h_bq.set_column(
+                col,
+                &restrict_vec::<M>(&Vector6::new(p[0], p[1], p[2], l[0], l[1], l[2])),
+            );
+        }
+        let x = self.frame.transport::<M>(&s.tip.p);
+        let jx = s.solve_task_columns(&x);
+        // Spelled out (fixed sizes, inlined): `K += H_bq J⁺X`, `∂τ/∂v̇_b = H_bqᵀ − D J⁺X`.
+        for (col, out) in self.dtau.iter_mut().enumerate() {
+            for row in 0..M {
+                let mut acc = 0.0;
+                for j in 0..N {
+                    acc += h_bq[(row, j)] * jx[(j, col)];
+                }
+                self.k[(row, col)] += acc;
+            }
+            for (i, o) in sub_mut(out.as_flat_mut(), at.joints, N)
+                .iter_mut()
+                .enumerate()
+            {
+                let mut acc = h_bq[(col, i)];
+                for (j, d) in cp.mass_matrix[i].iter().enumerate() {
+                    acc -= d * jx[(j, col)];
+                }
+                *o = acc;
+            }
+        }
         self.inertia = self.inertia.add(&OriginInertia {
             m: A::MOVING_MASS,
             h: Vector3::from(cp.first_moment),
@@ -201,11 +229,13 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
                 )
             }
             BaseKind::FreeFloating => {
-                let (_, f0) = Self::pass(ts, &w, tau_p, &zero);
+                let (tau0, f0) = Self::pass(ts, &w, tau_p, &zero);
+                let mut dtau = [P::Joints::ZERO; M];
                 let mut c = Coupling {
                     frame: &ts.base,
                     k: SMatrix::zeros(),
                     inertia: OriginInertia::from_model(&P::BASE.lumped),
+                    dtau: &mut dtau,
                 };
                 <P::Arms as FloatingArmSet<M, NA>>::for_each_floating(&ts.tick.arms, &mut c);
                 let k = c.inertia.rotated(&ts.base.rot).spatial::<M>() - c.k;
@@ -219,7 +249,12 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
                     return (out, Status::MODEL_SINGULAR | Status::FATAL);
                 }
                 let acc = lu.solve(&(-f0));
-                let (tau, _) = Self::pass(ts, &w, tau_p, &acc);
+                let mut tau = tau0;
+                for (col, a) in dtau.iter().zip(acc.iter()) {
+                    for (t, d) in tau.as_flat_mut().iter_mut().zip(col.as_flat()) {
+                        *t += d * a;
+                    }
+                }
                 (
                     MovingControl {
                         tau,

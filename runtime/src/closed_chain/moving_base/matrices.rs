@@ -116,8 +116,8 @@ impl<const M: usize, const NG: usize> FloatingVisitor<M> for Tree<'_, NG> {
         s: &ArmState<N, M, K>,
     ) {
         let o = M + at.joints;
-        let d = A::mass_matrix_trig(&s.q, &s.trig);
         let coupling = A::base_coupling_trig(&s.q, &s.trig);
+        let d = &coupling.mass_matrix;
         let r = &self.frame.rot;
         for col in 0..N {
             for row in 0..N {
