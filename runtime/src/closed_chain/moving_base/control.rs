@@ -283,7 +283,9 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         tau: &mut P::Joints,
         f_b: &mut SVector<f64, M>,
     ) -> Status {
-        let ts = Self::tick_state(q, qd, base, kind, cfg);
+        let mut ts = MovingTickState::EMPTY;
+        Self::tick_state_in(q, qd, base, kind, cfg, &mut ts);
+        let ts = &ts;
         let mut status = ts.tick.status | ClosedChain::<P, M, NA>::command_status(tau_p, tau_f);
         if !all_finite(&[base_acc.as_slice()]) && kind == BaseKind::FreeFlying {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;
@@ -291,7 +293,7 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         *f_b = SVector::zeros();
         let mut out = None;
         let status = ClosedChain::<P, M, NA>::output(status, cfg, tau, || {
-            let (c, st) = Self::control_tick(&ts, tau_p, tau_f, base_acc);
+            let (c, st) = Self::control_tick(ts, tau_p, tau_f, base_acc);
             out = Some((c.f_b, st));
             if st.is_fatal() {
                 P::Joints::from_fn(|_| f64::NAN)

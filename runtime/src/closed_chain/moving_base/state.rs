@@ -22,6 +22,15 @@ pub struct MovingTickState<P: MovingPair<M, NA>, const M: usize, const NA: usize
     pub kind: BaseKind,
 }
 
+impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingTickState<P, M, NA> {
+    /// A placeholder to fill with [`MovingChain::tick_state_in`].
+    pub const EMPTY: Self = MovingTickState {
+        tick: TickState::EMPTY,
+        base: BaseFrame::IDENTITY,
+        kind: BaseKind::Fixed,
+    };
+}
+
 impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> Clone for MovingTickState<P, M, NA> {
     fn clone(&self) -> Self {
         *self
@@ -118,28 +127,38 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         kind: BaseKind,
         cfg: &Config,
     ) -> MovingTickState<P, M, NA> {
+        let mut ts = MovingTickState::EMPTY;
+        Self::tick_state_in(q, qd, base, kind, cfg, &mut ts);
+        ts
+    }
+
+    /// [`Self::tick_state`] into `ts` (every field overwritten; no kilobyte-sized moves).
+    #[inline(always)]
+    pub fn tick_state_in(
+        q: &P::Joints,
+        qd: &P::Joints,
+        base: &BaseState<M>,
+        kind: BaseKind,
+        cfg: &Config,
+        ts: &mut MovingTickState<P, M, NA>,
+    ) {
         let () = Self::CHECK;
-        let frame = Self::frame(base, kind);
-        let mut tick = TickState::EMPTY;
+        ts.base = Self::frame(base, kind);
+        ts.kind = kind;
         ClosedChain::<P, M, NA>::tick_state_with(
             q,
             qd,
             cfg,
-            &mut tick,
+            &mut ts.tick,
             &mut PlaceOnBase {
                 q: q.as_flat(),
                 qd: qd.as_flat(),
                 cfg,
-                frame: &frame,
+                frame: &ts.base,
             },
         );
         if !base.is_finite() {
-            tick.status |= Status::NON_FINITE_INPUT | Status::FATAL;
-        }
-        MovingTickState {
-            tick,
-            base: frame,
-            kind,
+            ts.tick.status |= Status::NON_FINITE_INPUT | Status::FATAL;
         }
     }
 

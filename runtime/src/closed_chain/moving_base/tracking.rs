@@ -5,7 +5,7 @@
 //! then the moving-base control law ([`MovingChain::control_tick`]).
 
 use super::frames::BaseState;
-use super::{BaseKind, MovingChain, MovingPair};
+use super::{BaseKind, MovingChain, MovingPair, MovingTickState};
 use crate::closed_chain::bounds::all_finite;
 use crate::closed_chain::status::{Config, Status};
 use crate::closed_chain::tracking::{
@@ -45,7 +45,9 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         f_b: &mut SVector<f64, M>,
     ) -> Status {
         type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
-        let ts = Self::tick_state(q, qd, base, kind, cfg);
+        let mut ts = MovingTickState::EMPTY;
+        Self::tick_state_in(q, qd, base, kind, cfg, &mut ts);
+        let ts = &ts;
         *f_b = SVector::zeros();
         let base_finite = kind != BaseKind::FreeFlying
             || inputs_finite(
@@ -91,7 +93,7 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         };
         let mut out = None;
         let status = Cc::<P, M, NA>::output(status, cfg, tau, || {
-            let (c, st) = Self::control_tick(&ts, &tau_p, &tau_f, &base_acc);
+            let (c, st) = Self::control_tick(ts, &tau_p, &tau_f, &base_acc);
             out = Some((c.f_b, st));
             if st.is_fatal() {
                 P::Joints::from_fn(|_| f64::NAN)
