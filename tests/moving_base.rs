@@ -1,5 +1,6 @@
 //! The moving-base layer (`runtime::closed_chain::moving_base`, SPEC.md §6) on the bundled pairs
-//! with a moving base (`swain_morris`, planar; `space_ur5`, spatial), on random closure-consistent
+//! with a moving base (`swain_morris` and `planar_tri_base`, planar, N = 2 and 3; `space_ur5`,
+//! spatial), on random closure-consistent
 //! states with the base at a random pose and twist, for every base kind:
 //! - the three forms of the control law agree: the cheap tick form (per-arm solves, floating
 //!   Newton–Euler kernels), S's form (one dense system in `ζ̈`, then `H ζ̈ + c + J_gᵀ f`) and U's
@@ -15,7 +16,11 @@
 //!
 //! Run with `cargo test --release --features all-pairs --test moving_base`.
 
-#![cfg(all(feature = "pair-swain_morris", feature = "pair-space_ur5"))]
+#![cfg(all(
+    feature = "pair-swain_morris",
+    feature = "pair-planar_tri_base",
+    feature = "pair-space_ur5"
+))]
 
 mod support;
 
@@ -203,4 +208,10 @@ fn swain_morris_control_forms_agree_and_the_plant_realises_them() {
 fn space_ur5_control_forms_agree_and_the_plant_realises_them() {
     let w = check::<coopdyn_generated::space_ur5::Kernels, 6, 2>(600, 0x5ACE);
     report("space_ur5", &w);
+}
+
+#[test]
+fn planar_tri_base_control_forms_agree_and_the_plant_realises_them() {
+    let w = check::<coopdyn_generated::planar_tri_base::Kernels, 3, 3>(600, 0x3A5E);
+    report("planar_tri_base", &w);
 }

@@ -3,8 +3,8 @@
 //! Newton–Euler and the rigid grasps at acceleration level, each problem one dense square system,
 //! nothing of the runtime's matrices) on random closure-consistent states with the base at a
 //! random pose and twist, for every base kind, on the bundled moving pairs: `swain_morris`
-//! (planar, N = 2), `space_ur5` (spatial, N = 2, no-squeeze), `space_tri` (spatial, N = 3,
-//! orthogonal distribution):
+//! (planar, N = 2), `planar_tri_base` (planar, N = 3, orthogonal), `space_ur5` (spatial, N = 2,
+//! no-squeeze), `space_tri` (spatial, N = 3, orthogonal distribution):
 //! - the tips on the moving base (world pose, twist `X_i v_b + J_i q̇_i`, `J̇q̇` with the base's
 //!   twist);
 //! - forward dynamics (`q̈`, `v̇_b`, `ε` from `τ` and, free-flying, `f_b`);
@@ -16,6 +16,7 @@
 
 #![cfg(all(
     feature = "pair-swain_morris",
+    feature = "pair-planar_tri_base",
     feature = "pair-space_ur5",
     feature = "pair-space_tri"
 ))]
@@ -215,6 +216,12 @@ fn report(name: &str, w: &Worst) {
 fn swain_morris_agrees_with_the_reference() {
     let w = cross_check::<coopdyn_generated::swain_morris::Kernels, 3, 2>(900, 0x5A_11_0F);
     report("swain_morris", &w);
+}
+
+#[test]
+fn planar_tri_base_agrees_with_the_reference() {
+    let w = cross_check::<coopdyn_generated::planar_tri_base::Kernels, 3, 3>(900, 0x5A_3A_0F);
+    report("planar_tri_base", &w);
 }
 
 #[test]

@@ -15,15 +15,19 @@
 //!   free-flying as welded; free-floating, the base turns and the run stops where arm 2's elbow
 //!   straightens (momentum conserved until the approach to that singularity).
 //!
+//! - the three-arm `planar_tri_base` on the circle, free-floating: tracking, internal wrenches at
+//!   their command (orthogonal distribution), closure, momentum conserved, the base turning.
+//!
 //! Run with `cargo test --release --features all-pairs --test moving_base_sim`.
 
-#![cfg(feature = "pair-swain_morris")]
+#![cfg(all(feature = "pair-swain_morris", feature = "pair-planar_tri_base"))]
 
 use coopdyn_runtime::closed_chain::moving_base::BaseKind;
 use coopdyn_tools::sim::moving_run::{MovingRecord, run_moving_scenario};
 use coopdyn_tools::sim::run::{PathKind, Scenario};
 
 type SwainMorris = coopdyn_generated::swain_morris::Kernels;
+type PlanarTri = coopdyn_generated::planar_tri_base::Kernels;
 
 fn circle() -> Scenario {
     let mut sc = Scenario::new("circle", PathKind::Circle, 4.0);
@@ -269,4 +273,32 @@ fn swain_morris_egeland_sagli_on_every_base() {
         turned > 0.05,
         "the free-floating base turned only {turned} rad"
     );
+}
+
+/// N = 3 on a free-floating base: `planar_tri_base` (three of the paper's arms, orthogonal
+/// distribution) on the circle.
+#[test]
+fn planar_tri_base_circle_free_floating() {
+    let rec =
+        run_moving_scenario::<PlanarTri, 3, 3>(&circle(), BaseKind::FreeFloating, &mut |_| {})
+            .expect("the circle runs");
+    assert_eq!(rec.stopped, None, "the run stopped early");
+    check_tracking(&rec);
+    let (lin, ang) = rec.momentum_drift();
+    println!(
+        "planar_tri_base circle, free-floating: error {:.3e} m at 2 s, {:.3e} m at the end; momentum drift {lin:.1e} N s, {ang:.1e} N m s",
+        error_at(&rec, 2.0),
+        error_at(&rec, 4.0)
+    );
+    assert!(
+        lin < 1e-8 && ang < 1e-8,
+        "momentum drift {lin:e} N s, {ang:e} N m s"
+    );
+    assert!(rec.rotation_drift < 1e-12);
+    let turned = rec
+        .base
+        .iter()
+        .map(|b| b.rot[2].abs())
+        .fold(0.0f64, f64::max);
+    assert!(turned > 1e-3, "the base did not turn ({turned:e} rad)");
 }

@@ -1,6 +1,7 @@
 //! The moving-base reference (`coopdyn_tools::reference::moving_base`) on the bundled pairs with
-//! a `[base]`, as the frontend resolves them: `swain_morris` (planar, 200 kg base) and
-//! `space_ur5` (two UR5 on a 300 kg base, zero gravity). The physics checks are the tools
+//! a `[base]`, as the frontend resolves them: `swain_morris` (planar, 200 kg base),
+//! `planar_tri_base` (three planar arms on it), `space_ur5` (two UR5 on a 300 kg base, zero
+//! gravity) and `space_tri` (three UR5, free-flying). The physics checks are the tools
 //! crate's (`tools/tests/moving_base_support`, `#[path]`-included): `H`, kinetic energy and
 //! momentum link by link, the tree's rows against the momentum rate and Lagrange, tips against
 //! poses, momentum and energy balance along the forward dynamics, the acceleration-level
@@ -53,7 +54,12 @@ fn bundled(name: &str) -> &'static PairModel {
 }
 
 fn pairs() -> Vec<&'static PairModel> {
-    vec![bundled("swain_morris"), bundled("space_ur5")]
+    vec![
+        bundled("swain_morris"),
+        bundled("space_ur5"),
+        bundled("space_tri"),
+        bundled("planar_tri_base"),
+    ]
 }
 
 #[test]
@@ -76,6 +82,15 @@ fn bundled_homes_close_on_the_base() {
             assert!(
                 (p1[0]).abs() < 1e-9 && (p1[1] + 3f64.sqrt()).abs() < 1e-9,
                 "{p1}"
+            );
+        }
+        if pair.name == "planar_tri_base" {
+            // Its pair.toml: the object CM 2 m below the base CM, not turned.
+            assert!(
+                p1[0].abs() < 1e-9
+                    && (p1[1] + 2.0).abs() < 1e-9
+                    && (r1 - nalgebra::Matrix3::identity()).amax() < 1e-9,
+                "{p1} {r1}"
             );
         }
     }
