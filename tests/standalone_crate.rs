@@ -44,6 +44,7 @@ fn workspace_ticks(name: &str) -> Option<String> {
     // The pairs on a moving base: their crates' example runs the fixed layer's ticks (the base
     // held still) too.
     pair!("pair-swain_morris", swain_morris);
+    pair!("pair-planar_tri_base", planar_tri_base);
     pair!("pair-space_ur5", space_ur5);
     pair!("pair-space_tri", space_tri);
     None
