@@ -157,7 +157,7 @@ pub(super) fn readme(info: &Info, generated: &Generated, runtime: &RuntimeSource
     let floating = if pair.base.is_some() {
         " On the moving base: `floating_inverse_dynamics_trig` (joint torques and the base's \
          wrench on the arm from the base's motion), `base_coupling_trig` (the arm's share of the \
-         base rows of the mass matrix), `MOVING_MASS`."
+         base rows of the mass matrix, and its own joint-space inertia `D`), `MOVING_MASS`."
     } else {
         ""
     };
