@@ -1,6 +1,6 @@
 //! The moving-base layer (`runtime::closed_chain::moving_base`, SPEC.md §6) on the bundled pairs
 //! with a moving base (`swain_morris` and `planar_tri_base`, planar, N = 2 and 3; `space_ur5`,
-//! spatial), on random closure-consistent
+//! spatial; `space_ur5_panda`, spatial with a redundant 7-joint arm), on random closure-consistent
 //! states with the base at a random pose and twist, for every base kind:
 //! - the three forms of the control law agree: the cheap tick form (per-arm solves, floating
 //!   Newton–Euler kernels), S's form (one dense system in `ζ̈`, then `H ζ̈ + c + J_gᵀ f`) and U's
@@ -19,7 +19,8 @@
 #![cfg(all(
     feature = "pair-swain_morris",
     feature = "pair-planar_tri_base",
-    feature = "pair-space_ur5"
+    feature = "pair-space_ur5",
+    feature = "pair-space_ur5_panda"
 ))]
 
 mod support;
@@ -214,4 +215,10 @@ fn space_ur5_control_forms_agree_and_the_plant_realises_them() {
 fn planar_tri_base_control_forms_agree_and_the_plant_realises_them() {
     let w = check::<coopdyn_generated::planar_tri_base::Kernels, 3, 3>(600, 0x3A5E);
     report("planar_tri_base", &w);
+}
+
+#[test]
+fn space_ur5_panda_control_forms_agree_and_the_plant_realises_them() {
+    let w = check::<coopdyn_generated::space_ur5_panda::Kernels, 6, 2>(600, 0x5A7D);
+    report("space_ur5_panda", &w);
 }

@@ -4,7 +4,8 @@
 //! nothing of the runtime's matrices) on random closure-consistent states with the base at a
 //! random pose and twist, for every base kind, on the bundled moving pairs: `swain_morris`
 //! (planar, N = 2), `planar_tri_base` (planar, N = 3, orthogonal), `space_ur5` (spatial, N = 2,
-//! no-squeeze), `space_tri` (spatial, N = 3, orthogonal distribution):
+//! no-squeeze), `space_tri` (spatial, N = 3, orthogonal distribution), `space_ur5_panda` (spatial,
+//! a UR5 and a redundant Panda, master-slave):
 //! - the tips on the moving base (world pose, twist `X_i v_b + J_i q̇_i`, `J̇q̇` with the base's
 //!   twist);
 //! - forward dynamics (`q̈`, `v̇_b`, `ε` from `τ` and, free-flying, `f_b`);
@@ -18,22 +19,46 @@
     feature = "pair-swain_morris",
     feature = "pair-planar_tri_base",
     feature = "pair-space_ur5",
-    feature = "pair-space_tri"
+    feature = "pair-space_tri",
+    feature = "pair-space_ur5_panda"
 ))]
 
 mod support;
 
+use coopdyn_runtime::arm::FloatingArm;
+use coopdyn_runtime::closed_chain::arm_set::{ArmAt, FloatingArmSet, FloatingVisitor};
 use coopdyn_runtime::closed_chain::moving_base::{
     BaseKind, BaseState, GeneralizedMatrices, MovingChain, MovingPair,
 };
-use coopdyn_runtime::closed_chain::{ArmSet, Config, Flat, Status};
+use coopdyn_runtime::closed_chain::{ArmSet, ArmState, Config, Flat, Status};
 use coopdyn_tools::reference::XorShift64;
 use coopdyn_tools::reference::moving_base::{
     self as reference, ControlCommand, MovingSampleOptions,
 };
 use coopdyn_tools::sim::moving::MovingSimulator;
-use nalgebra::SVector;
+use nalgebra::{DMatrix, DVector, SVector};
 use support::rel_err;
+
+/// Every arm's null-space rows `W_i` and `Ẇ_i q̇_i` from the layer's tick state: they define what
+/// the command's null-space rates mean (`W_i q̈_i = ξ_i − Ẇ_i q̇_i`, the layer's convention), which
+/// the reference then imposes in its own system.
+#[derive(Default)]
+struct NullRows {
+    rows: Vec<DMatrix<f64>>,
+    wdot_qd: Vec<(usize, DVector<f64>)>,
+}
+
+impl<const M: usize> FloatingVisitor<M> for NullRows {
+    fn arm<A: FloatingArm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        s: &ArmState<N, M, K>,
+    ) {
+        self.rows.push(DMatrix::from_fn(K, N, |r, c| s.w[(r, c)]));
+        self.wdot_qd
+            .push((at.null, DVector::from_fn(K, |r, _| s.wdot_qd[r])));
+    }
+}
 
 const KINDS: [BaseKind; 3] = [
     BaseKind::Fixed,
@@ -155,7 +180,7 @@ fn cross_check<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
                 .max(rel_err(&zdd[..M], r.base_acc.as_slice()))
                 .max(rel_err(eps.as_flat(), r.eps.as_slice()));
 
-        // Control (cheap form), non-redundant arms: no null-space rows.
+        // Control (cheap form).
         let tau_p = P::Nu::from_fn(|_| rng.uniform(-2.0, 2.0));
         let tau_f = P::Eps::from_fn(|_| rng.uniform(-5.0, 5.0));
         let base_acc = SVector::<f64, M>::from_fn(|_, _| rng.uniform(-1.0, 1.0));
@@ -165,6 +190,20 @@ fn cross_check<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
             base_acc.as_slice().to_vec()
         } else {
             vec![]
+        };
+        // Redundant arms: the commanded null-space rates as rows of the reference's system.
+        let mut null = NullRows::default();
+        <P::Arms as FloatingArmSet<M, NA>>::for_each_floating(&ts.tick.arms, &mut null);
+        let redundant = null.rows.iter().any(|w| w.nrows() > 0);
+        let null_rhs: Vec<DVector<f64>> = null
+            .wdot_qd
+            .iter()
+            .map(|(at, wq)| DVector::from_fn(wq.len(), |t, _| tau_p.as_flat()[M + at + t] - wq[t]))
+            .collect();
+        let (null_rows, null_rhs) = if redundant {
+            (null.rows.as_slice(), null_rhs.as_slice())
+        } else {
+            (&[][..], &[][..])
         };
         let r = reference::moving_control(
             model,
@@ -176,8 +215,8 @@ fn cross_check<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
                 object_acc: &tau_p.as_flat()[..M],
                 eps: tau_f.as_flat(),
                 base_acc: &acc_in,
-                null_rows: &[],
-                null_rhs: &[],
+                null_rows,
+                null_rhs,
             },
         )
         .expect("reference control");
@@ -234,4 +273,10 @@ fn space_ur5_agrees_with_the_reference() {
 fn space_tri_agrees_with_the_reference() {
     let w = cross_check::<coopdyn_generated::space_tri::Kernels, 6, 3>(300, 0x5A_CE_03);
     report("space_tri", &w);
+}
+
+#[test]
+fn space_ur5_panda_agrees_with_the_reference() {
+    let w = cross_check::<coopdyn_generated::space_ur5_panda::Kernels, 6, 2>(300, 0x5A_7D_02);
+    report("space_ur5_panda", &w);
 }

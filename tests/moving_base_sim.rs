@@ -16,11 +16,18 @@
 //!   straightens (momentum conserved until the approach to that singularity).
 //!
 //! - the three-arm `planar_tri_base` on the circle, free-floating: tracking, internal wrenches at
-//!   their command (orthogonal distribution), closure, momentum conserved, the base turning.
+//!   their command (orthogonal distribution), closure, momentum conserved, the base turning;
+//! - a redundant arm on a moving base, `space_ur5_panda` (a UR5 and a 7-joint Panda) on
+//!   `lift_translate_rotate` with its load cycle, free-floating: tracking, internal wrenches
+//!   following the cycle, momentum conserved.
 //!
 //! Run with `cargo test --release --features all-pairs --test moving_base_sim`.
 
-#![cfg(all(feature = "pair-swain_morris", feature = "pair-planar_tri_base"))]
+#![cfg(all(
+    feature = "pair-swain_morris",
+    feature = "pair-planar_tri_base",
+    feature = "pair-space_ur5_panda"
+))]
 
 use coopdyn_runtime::closed_chain::moving_base::BaseKind;
 use coopdyn_tools::sim::moving_run::{MovingRecord, run_moving_scenario};
@@ -28,6 +35,7 @@ use coopdyn_tools::sim::run::{PathKind, Scenario};
 
 type SwainMorris = coopdyn_generated::swain_morris::Kernels;
 type PlanarTri = coopdyn_generated::planar_tri_base::Kernels;
+type SpaceUr5Panda = coopdyn_generated::space_ur5_panda::Kernels;
 
 fn circle() -> Scenario {
     let mut sc = Scenario::new("circle", PathKind::Circle, 4.0);
@@ -301,4 +309,35 @@ fn planar_tri_base_circle_free_floating() {
         .map(|b| b.rot[2].abs())
         .fold(0.0f64, f64::max);
     assert!(turned > 1e-3, "the base did not turn ({turned:e} rad)");
+}
+
+/// A redundant arm on a free-floating base: `space_ur5_panda` on `lift_translate_rotate` (the
+/// demo's load cycle: squeeze to 20 N, pull to 10 N).
+#[test]
+fn space_ur5_panda_lift_free_floating() {
+    let mut sc = Scenario::new("lift_translate_rotate", PathKind::LiftTranslateRotate, 6.0);
+    (sc.squeeze, sc.pull) = (20.0, 10.0);
+    let rec = run_moving_scenario::<SpaceUr5Panda, 6, 2>(&sc, BaseKind::FreeFloating, &mut |_| {})
+        .expect("the scenario runs");
+    assert_eq!(rec.stopped, None, "the run stopped early");
+    check_tracking_to(&rec, 1e-6);
+    let (lin, ang) = rec.momentum_drift();
+    println!(
+        "space_ur5_panda lift, free-floating: error {:.3e} m at 2 s, {:.3e} m at the end; momentum drift {lin:.1e} N s, {ang:.1e} N m s",
+        error_at(&rec, 2.0),
+        error_at(&rec, 6.0)
+    );
+    assert!(error_at(&rec, 2.0) < 1e-5, "error at 2 s");
+    assert!(
+        lin < 1e-8 && ang < 1e-8,
+        "momentum drift {lin:e} N s, {ang:e} N m s"
+    );
+    // The load cycle reaches the internal wrench.
+    let squeeze = rec
+        .record
+        .samples
+        .iter()
+        .map(|s| s.eps_d[0].iter().fold(0.0f64, |a, x| a.max(x.abs())))
+        .fold(0.0f64, f64::max);
+    assert!(squeeze > 10.0, "no load cycle in the run ({squeeze} N)");
 }

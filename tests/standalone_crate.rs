@@ -47,6 +47,7 @@ fn workspace_ticks(name: &str) -> Option<String> {
     pair!("pair-planar_tri_base", planar_tri_base);
     pair!("pair-space_ur5", space_ur5);
     pair!("pair-space_tri", space_tri);
+    pair!("pair-space_ur5_panda", space_ur5_panda);
     None
 }
 

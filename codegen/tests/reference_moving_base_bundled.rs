@@ -1,7 +1,8 @@
 //! The moving-base reference (`coopdyn_tools::reference::moving_base`) on the bundled pairs with
 //! a `[base]`, as the frontend resolves them: `swain_morris` (planar, 200 kg base),
 //! `planar_tri_base` (three planar arms on it), `space_ur5` (two UR5 on a 300 kg base, zero
-//! gravity) and `space_tri` (three UR5, free-flying). The physics checks are the tools
+//! gravity), `space_tri` (three UR5, free-flying) and `space_ur5_panda` (a UR5 and a redundant
+//! Panda, free-flying). The physics checks are the tools
 //! crate's (`tools/tests/moving_base_support`, `#[path]`-included): `H`, kinetic energy and
 //! momentum link by link, the tree's rows against the momentum rate and Lagrange, tips against
 //! poses, momentum and energy balance along the forward dynamics, the acceleration-level
@@ -59,6 +60,7 @@ fn pairs() -> Vec<&'static PairModel> {
         bundled("space_ur5"),
         bundled("space_tri"),
         bundled("planar_tri_base"),
+        bundled("space_ur5_panda"),
     ]
 }
 
