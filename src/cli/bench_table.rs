@@ -6,20 +6,12 @@
 use super::bench::{Latency, Options, SEED, c_tick_ns, ns_per_call, ops};
 use super::print_line;
 use coopdyn_runtime::model::BaseKind;
-use coopdyn_tools::registry::timing::moving::MovingPart;
+use coopdyn_tools::registry::timing::moving::{BASE_KINDS, MovingPart};
 use coopdyn_tools::registry::{ArmKernel, TimedPart, closed_state_ring};
 use std::collections::BTreeMap;
 
 /// Rounds of the interleaved full-tick measurement (each one `ns_per_call`, best of 15 batches).
 const TICK_ROUNDS: usize = 5;
-
-/// The base kinds a moving pair's tick is timed with (its own and the others: the kinematics and
-/// the tree are the same, only the control law differs).
-const BASE_KINDS: [BaseKind; 3] = [
-    BaseKind::Fixed,
-    BaseKind::FreeFloating,
-    BaseKind::FreeFlying,
-];
 
 /// Timings of the Pinocchio baseline (`pin_tick` output: `name   value ns` lines).
 #[derive(Clone, Debug, Default)]

@@ -135,19 +135,14 @@ impl TimedPart {
 
     /// The moving-base parts (pairs with a moving `[base]`), every base kind, in tick order.
     pub fn moving_parts() -> Vec<TimedPart> {
-        use coopdyn_runtime::model::BaseKind;
-        use moving::MovingPart;
+        use moving::{BASE_KINDS, MovingPart};
         let mut out = Vec::new();
         for part in [
             MovingPart::State,
             MovingPart::Control,
             MovingPart::TrackTick,
         ] {
-            for kind in [
-                BaseKind::Fixed,
-                BaseKind::FreeFloating,
-                BaseKind::FreeFlying,
-            ] {
+            for kind in BASE_KINDS {
                 out.push(TimedPart::Moving { kind, part });
             }
         }

@@ -8,6 +8,7 @@
 //! or twist). Every step reports the total linear and angular momentum of base, arms and object
 //! about the world origin.
 
+use super::StepReport;
 use super::projection::{ProjectionOptions, ProjectionReport, project_closure};
 use super::trajectory::axis_angle;
 use coopdyn_runtime::closed_chain::flat::task_vec;
@@ -18,36 +19,21 @@ use coopdyn_runtime::closed_chain::moving_base::{
 use coopdyn_runtime::closed_chain::{ClosureErrors, Config, Flat, Status};
 use nalgebra::{Matrix3, SVector, Vector3};
 
-/// What one step of the moving-base plant gives at its sample (start of the step).
+/// What one step of the moving-base plant gives at its sample (start of the step): what the
+/// fixed-base plant reports ([`StepReport`]: time, statuses, torques, `ε`, object acceleration,
+/// the contact wrenches' split, closure, projection) and the base's share.
 #[derive(Clone, Copy, Debug)]
 pub struct MovingStepReport<P: MovingPair<M, NA>, const M: usize, const NA: usize> {
-    /// Time of the sample (s).
-    pub t: f64,
-    /// The controller's status.
-    pub control_status: Status,
-    /// The plant's status (all stages).
-    pub plant_status: Status,
-    /// Applied torques.
-    pub tau: P::Joints,
+    /// The closed chain's part, as for a fixed base.
+    pub chain: StepReport<P, M, NA>,
     /// Applied base wrench (world, at the base CM; zero unless free-flying).
     pub f_b: SVector<f64, M>,
-    /// The plant's `ε`.
-    pub eps: P::Eps,
-    /// Object acceleration.
-    pub xdd: SVector<f64, M>,
     /// Base acceleration `[v̇; ω̇]` (world).
     pub base_acc: SVector<f64, M>,
-    /// Contact wrenches per arm: motion-inducing `Φ_i Y`, internal `Σ_k Ψ_ik ε_k`.
-    pub wrench_motion: [SVector<f64, M>; NA],
-    pub wrench_internal: [SVector<f64, M>; NA],
     /// The wrench the arms exert on the base body (world, about the base CM).
     pub base_interaction: SVector<f64, M>,
     /// Total momentum of base, arms and object about the world origin: `[p; L]` (spatial).
     pub momentum: [f64; 6],
-    /// Closure errors at the sample.
-    pub closure: ClosureErrors,
-    /// The projection after the step.
-    pub projection: ProjectionReport,
 }
 
 /// The moving-base plant at one state.
@@ -244,20 +230,22 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingSimulator<P, M
         }
         let e1 = self.eval(&q0, &qd0, &b0, &tau, &f_b);
         let mut report = MovingStepReport {
-            t: self.t,
-            control_status,
-            plant_status: e1.status,
-            tau,
+            chain: StepReport {
+                t: self.t,
+                control_status,
+                plant_status: e1.status,
+                tau,
+                eps: e1.eps,
+                xdd: e1.xdd,
+                wrench_motion: e1.motion,
+                wrench_internal: e1.internal,
+                closure: e1.closure,
+                projection: ProjectionReport::default(),
+            },
             f_b,
-            eps: e1.eps,
-            xdd: e1.xdd,
             base_acc: e1.base_acc,
-            wrench_motion: e1.motion,
-            wrench_internal: e1.internal,
             base_interaction: e1.interaction,
             momentum: e1.momentum,
-            closure: e1.closure,
-            projection: ProjectionReport::default(),
         };
         // A welded base does not move.
         let welded = self.kind == BaseKind::Fixed;
@@ -279,8 +267,8 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingSimulator<P, M
         let (k2q, k2v, v2, a2, s2) = stage(self, 0.5, &qd0, &e1.qdd, &v1, &a1);
         let (k3q, k3v, v3, a3, s3) = stage(self, 0.5, &k2q, &k2v, &v2, &a2);
         let (k4q, k4v, v4, a4, s4) = stage(self, 1.0, &k3q, &k3v, &v3, &a3);
-        report.plant_status |= s2 | s3 | s4;
-        if report.plant_status.is_fatal() {
+        report.chain.plant_status |= s2 | s3 | s4;
+        if report.chain.plant_status.is_fatal() {
             return report;
         }
         let comb = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
@@ -297,7 +285,7 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingSimulator<P, M
         }
         self.base = b;
         if let Some(opts) = &self.projection {
-            report.projection = project_closure::<P, M, NA>(&mut self.q, &mut self.qd, opts);
+            report.chain.projection = project_closure::<P, M, NA>(&mut self.q, &mut self.qd, opts);
         }
         self.t += h;
         self.steps += 1;

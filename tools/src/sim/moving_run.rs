@@ -7,7 +7,6 @@
 use super::moving::MovingSimulator;
 use super::run::{
     Record, Sample, Scenario, arr3, check_path, scenario_load, scenario_path, spatial,
-    spatial_blocks,
 };
 use coopdyn_runtime::closed_chain::linalg::{expand_vec, log_so3, mat3};
 use coopdyn_runtime::closed_chain::moving_base::{
@@ -133,20 +132,7 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
     let mut ts = TrackingState::<P::Eps>::default();
     let n_steps = (sc.duration / sc.dt).round() as usize;
     let mut rec = MovingRecord {
-        record: Record {
-            pair: model.name.into(),
-            scenario: sc.name.clone(),
-            planar: model.planar,
-            dt: sc.dt,
-            joints: model
-                .arms
-                .iter()
-                .flat_map(|a| a.joints.iter().map(|j| j.name.into()))
-                .collect(),
-            arm_dofs: <P::Arms as ArmSet<M, NA>>::DOFS.to_vec(),
-            samples: Vec::with_capacity(n_steps + 1),
-            status_union: 0,
-        },
+        record: Record::start::<P, M, NA>(sc, n_steps),
         base_kind: kind.name().into(),
         base: Vec::with_capacity(n_steps + 1),
         rotation_drift: 0.0,
@@ -191,31 +177,9 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
             st
         };
         let rep = sim.step(&mut ctrl);
-        rec.record.samples.push(Sample {
-            t,
-            q: q_now,
-            p: arr3(&st.p_o),
-            p_d: r.p,
-            rot: arr3(&log_so3(&(st.rot_o * r_start.transpose()))),
-            rot_d: arr3(&log_so3(&(rd * r_start.transpose()))),
-            error: spatial(&e),
-            eps: spatial_blocks::<M>(rep.eps.as_flat()),
-            eps_d: spatial_blocks::<M>(eps_d.as_flat()),
-            tau: rep.tau.as_flat().to_vec(),
-            wrench_motion: rep.wrench_motion.iter().map(spatial).collect(),
-            wrench_internal: rep.wrench_internal.iter().map(spatial).collect(),
-            closure: [
-                rep.closure.position,
-                rep.closure.rotation,
-                rep.closure.velocity,
-            ],
-            drift: [
-                rep.projection.position_before,
-                rep.projection.velocity_before,
-            ],
-            tick_ns,
-            status: rep.control_status.bits(),
-        });
+        rec.record.samples.push(Sample::of_step(
+            t, q_now, st, &r, &r_start, &e, &eps_d, &rep.chain, tick_ns,
+        ));
         let tw = expand_vec(&base_now.twist);
         rec.base.push(BaseSample {
             p: base_now.p,
@@ -225,17 +189,17 @@ pub fn run_moving_scenario<P: MovingPair<M, NA>, const M: usize, const NA: usize
             interaction: spatial(&rep.base_interaction),
             momentum: rep.momentum,
         });
-        rec.record.status_union |= rep.control_status.bits();
+        rec.record.status_union |= rep.chain.control_status.bits();
         rec.rotation_drift = rec.rotation_drift.max(sim.rotation_drift());
-        if rep.control_status.is_fatal() || rep.plant_status.is_fatal() {
+        if rep.chain.control_status.is_fatal() || rep.chain.plant_status.is_fatal() {
             let b = rec.base.last().map(|b| (b.p, b.rot)).unwrap_or_default();
             rec.stopped = Some(format!(
                 "t = {t:.3} s: tick status {}, plant status {} (base at {:.4?} m, turned {:.4?} rad)",
-                rep.control_status, rep.plant_status, b.0, b.1
+                rep.chain.control_status, rep.chain.plant_status, b.0, b.1
             ));
             break;
         }
-        if rep.projection.failed {
+        if rep.chain.projection.failed {
             rec.stopped = Some(format!("t = {t:.3} s: the closure projection failed"));
             break;
         }

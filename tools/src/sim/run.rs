@@ -4,11 +4,12 @@
 //! (the registry's entries implement it), so the CLI and the tests can run any compiled-in pair by
 //! name.
 
+use super::StepReport;
 use super::trajectory::{LoadCycle, MAX_MOVES, Move, Path};
 use super::{ControlHold, PlantParams, SimConfig, Simulator};
 use coopdyn_runtime::closed_chain::linalg::{expand_vec, log_so3, mat3};
 use coopdyn_runtime::closed_chain::{
-    ArmSet, ClosedChain, Config, Flat, Gains, MAX_ARMS, Pair, TrackingState,
+    ArmSet, ClosedChain, Config, Flat, Gains, MAX_ARMS, ObjectReference, Pair, State, TrackingState,
 };
 use coopdyn_runtime::model::PairModel;
 use nalgebra::{Matrix3, SVector, Vector3};
@@ -154,6 +155,75 @@ pub struct Record {
     pub samples: Vec<Sample>,
     /// Union of the control statuses seen.
     pub status_union: u64,
+}
+
+impl Record {
+    /// An empty record of scenario `sc` on pair `P` (room for `n_steps + 1` samples).
+    pub(crate) fn start<P: Pair<M, NA>, const M: usize, const NA: usize>(
+        sc: &Scenario,
+        n_steps: usize,
+    ) -> Record {
+        let model = &P::MODEL;
+        Record {
+            pair: model.name.into(),
+            scenario: sc.name.clone(),
+            planar: model.planar,
+            dt: sc.dt,
+            joints: model
+                .arms
+                .iter()
+                .flat_map(|a| a.joints.iter().map(|j| j.name.into()))
+                .collect(),
+            arm_dofs: <P::Arms as ArmSet<M, NA>>::DOFS.to_vec(),
+            samples: Vec::with_capacity(n_steps + 1),
+            status_union: 0,
+        }
+    }
+}
+
+impl Sample {
+    /// The sample at time `t` of a closed-loop run, fixed or moving base: joint positions `q`,
+    /// the object's pose in `state` against the reference `r` (orientations relative to the
+    /// start reference's `r_start`), the tracking error `e`, the commanded `eps_d`, and what the
+    /// plant's step `rep` reports.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn of_step<P: Pair<M, NA>, const M: usize, const NA: usize>(
+        t: f64,
+        q: Vec<f64>,
+        state: &State<P, M, NA>,
+        r: &ObjectReference<M>,
+        r_start: &Matrix3<f64>,
+        e: &SVector<f64, M>,
+        eps_d: &P::Eps,
+        rep: &StepReport<P, M, NA>,
+        tick_ns: u64,
+    ) -> Sample {
+        Sample {
+            t,
+            q,
+            p: arr3(&state.p_o),
+            p_d: r.p,
+            rot: arr3(&log_so3(&(state.rot_o * r_start.transpose()))),
+            rot_d: arr3(&log_so3(&(mat3(&r.rot) * r_start.transpose()))),
+            error: spatial(e),
+            eps: spatial_blocks::<M>(rep.eps.as_flat()),
+            eps_d: spatial_blocks::<M>(eps_d.as_flat()),
+            tau: rep.tau.as_flat().to_vec(),
+            wrench_motion: rep.wrench_motion.iter().map(spatial).collect(),
+            wrench_internal: rep.wrench_internal.iter().map(spatial).collect(),
+            closure: [
+                rep.closure.position,
+                rep.closure.rotation,
+                rep.closure.velocity,
+            ],
+            drift: [
+                rep.projection.position_before,
+                rep.projection.velocity_before,
+            ],
+            tick_ns,
+            status: rep.control_status.bits(),
+        }
+    }
 }
 
 pub(crate) fn spatial<const M: usize>(v: &SVector<f64, M>) -> [f64; 6] {
@@ -351,20 +421,7 @@ pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
     };
     let mut ts = TrackingState::<P::Eps>::default();
     let n_steps = (sc.duration / sc.dt).round() as usize;
-    let mut rec = Record {
-        pair: model.name.into(),
-        scenario: sc.name.clone(),
-        planar: model.planar,
-        dt: sc.dt,
-        joints: model
-            .arms
-            .iter()
-            .flat_map(|a| a.joints.iter().map(|j| j.name.into()))
-            .collect(),
-        arm_dofs: <P::Arms as ArmSet<M, NA>>::DOFS.to_vec(),
-        samples: Vec::with_capacity(n_steps + 1),
-        status_union: 0,
-    };
+    let mut rec = Record::start::<P, M, NA>(sc, n_steps);
     let mut tick_ns = 0u64;
     let dt = sc.dt;
     for k in 0..=n_steps {
@@ -389,31 +446,9 @@ pub fn run_scenario<P: Pair<M, NA>, const M: usize, const NA: usize>(
                 st
             };
         let rep = sim.step(&mut ctrl);
-        rec.samples.push(Sample {
-            t,
-            q: q_now,
-            p: arr3(&s.p_o),
-            p_d: r.p,
-            rot: arr3(&log_so3(&(s.rot_o * r_start.transpose()))),
-            rot_d: arr3(&log_so3(&(rd * r_start.transpose()))),
-            error: spatial(&e),
-            eps: spatial_blocks::<M>(rep.eps.as_flat()),
-            eps_d: spatial_blocks::<M>(eps_d.as_flat()),
-            tau: rep.tau.as_flat().to_vec(),
-            wrench_motion: rep.wrench_motion.iter().map(spatial).collect(),
-            wrench_internal: rep.wrench_internal.iter().map(spatial).collect(),
-            closure: [
-                rep.closure.position,
-                rep.closure.rotation,
-                rep.closure.velocity,
-            ],
-            drift: [
-                rep.projection.position_before,
-                rep.projection.velocity_before,
-            ],
-            tick_ns,
-            status: rep.control_status.bits(),
-        });
+        rec.samples.push(Sample::of_step(
+            t, q_now, &s, &r, &r_start, &e, &eps_d, &rep, tick_ns,
+        ));
         rec.status_union |= rep.control_status.bits();
         // The firmware check: a fatal tick stops the loop.
         if rep.control_status.is_fatal() || rep.plant_status.is_fatal() {

@@ -14,6 +14,14 @@ use nalgebra::SVector;
 use std::hint::black_box;
 use std::time::Duration;
 
+/// The base kinds a moving pair's tick is timed with (its own and the others: the kinematics and
+/// the tree are the same, only the control law differs).
+pub const BASE_KINDS: [BaseKind; 3] = [
+    BaseKind::Fixed,
+    BaseKind::FreeFloating,
+    BaseKind::FreeFlying,
+];
+
 /// Which part of the moving-base tick a [`TimedPart::Moving`](super::TimedPart::Moving) times.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MovingPart {
