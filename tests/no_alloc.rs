@@ -1,14 +1,26 @@
 //! Zero heap allocations in every generated kernel (a counting global allocator).
+//!
+//! Only the test's own thread is counted while it calls the kernels: the test harness's main
+//! thread allocates at times of its own (it made this test flaky when every thread counted).
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set on the thread whose allocations are counted (const-initialised: reading it does not
+    /// allocate).
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTED.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -30,6 +42,7 @@ fn arm_kernels_do_not_allocate() {
     let mut r = [0.0; 9];
     let pairs = coopdyn_generated::PAIRS;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTED.with(|c| c.set(true));
     let mut calls = 0;
     for pair in pairs {
         let kernels = pair.kernels();
@@ -50,6 +63,7 @@ fn arm_kernels_do_not_allocate() {
             }
         }
     }
+    COUNTED.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(calls > 0);
     assert_eq!(
