@@ -210,9 +210,14 @@ fn a_mount_that_turns_gravity_makes_a_distinct_chain() {
     at_origin.arms[0].base_pose = coopdyn_codegen::model::Pose::IDENTITY;
     let text = source(&at_origin);
     let arm1 = &text[text.find("pub mod arm1 {").unwrap()..text.find("pub mod arm2 {").unwrap()];
+    for step in ["fn mount_pose", "fn mount_jacobian", "fn mount_motion"] {
+        assert!(!arm1.contains(step), "no {step} for the identity");
+    }
+    // `Arm::mount_tip_kinematics` (the lanes' mount step) does nothing then.
+    let mount = &arm1[arm1.find("fn mount_tip_kinematics").unwrap()..];
     assert!(
-        !arm1.contains("fn mount_"),
-        "no mount step for the identity"
+        mount[..mount.find('}').unwrap()].contains("let _ = kin;"),
+        "the identity mount_tip_kinematics is empty"
     );
     assert!(arm1.contains("mount is the identity"));
     let arm2 = &text[text.find("pub mod arm2 {").unwrap()..];

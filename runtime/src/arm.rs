@@ -77,6 +77,43 @@ pub trait Arm<const N: usize> {
     ) -> [f64; N] {
         Self::inverse_dynamics(q, qd, qdd)
     }
+
+    /// Identity of the base-frame kernels this arm's kernels are built on (generated arms: a hash
+    /// of their chain module's text; 0: none). Two arms with the same nonzero value differ only in
+    /// their mounts, so [`Arm::tip_kinematics_x2`] and [`Arm::inverse_dynamics_x2`] run them in
+    /// the two lanes of one kernel ([`crate::lanes`]).
+    const CHAIN: u64 = 0;
+    /// Takes tip kinematics from the chain's base frame to this arm's world frame, in place: the
+    /// mount step [`Arm::tip_kinematics_trig`] applies after the chain's kernel (the identity for
+    /// an arm without a chain, `CHAIN = 0`).
+    fn mount_tip_kinematics(_kin: &mut TipKinematics<N>) {}
+    /// [`Arm::trig`] and [`Arm::tip_kinematics_trig`] of this arm at `(q[0], q̇[0])` and of arm `B`
+    /// at `(q[1], q̇[1])`. Generated arms run both in the two lanes of their chain's
+    /// `tip_kinematics_trig_x2` when `B` shares the chain, bit-identical to the two calls one after
+    /// the other (the default, [`crate::lanes::tip_kinematics_one_by_one`]).
+    fn tip_kinematics_x2<B: Arm<N>>(
+        q: [&[f64; N]; 2],
+        qd: [&[f64; N]; 2],
+    ) -> [(Trig<N>, TipKinematics<N>); 2]
+    where
+        Self: Sized,
+    {
+        crate::lanes::tip_kinematics_one_by_one::<Self, B, N>(q, qd)
+    }
+    /// [`Arm::inverse_dynamics_trig`] of this arm (entry 0 of every argument) and of arm `B`
+    /// (entry 1): in the lanes of the chain's `inverse_dynamics_trig_x2` when `B` shares it, as
+    /// [`Arm::tip_kinematics_x2`].
+    fn inverse_dynamics_x2<B: Arm<N>>(
+        q: [&[f64; N]; 2],
+        t: [&Trig<N>; 2],
+        qd: [&[f64; N]; 2],
+        qdd: [&[f64; N]; 2],
+    ) -> [[f64; N]; 2]
+    where
+        Self: Sized,
+    {
+        crate::lanes::inverse_dynamics_one_by_one::<Self, B, N>(q, t, qd, qdd)
+    }
 }
 
 /// The motion of a moving base in its own frame (SPEC.md §6), what [`FloatingArm`]'s kernels take:

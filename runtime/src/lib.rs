@@ -11,6 +11,7 @@ pub mod arm;
 pub mod closed_chain;
 pub mod formation;
 pub mod kernels;
+pub mod lanes;
 pub mod model;
 
 /// Uniform numbers in [−1, 1) from a xorshift sequence, for the unit tests (the reference

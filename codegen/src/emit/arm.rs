@@ -9,7 +9,7 @@
 //! `base_pose` numbers as literals, emitted only where the mount changes something); `D`, `C`
 //! and `τ` are joint-space quantities, the same in every frame, and forward to the chain's.
 
-use super::chain::{ChainKernels, KERNELS, TRIG_NOTE, chain_kernels, chain_module_code};
+use super::chain::{ChainKernels, KERNELS, TRIG_NOTE, chain_kernels, chain_module_code, has_lanes};
 use super::data::arm_model;
 use super::ident::{arm_module, chain_module, ident};
 use super::kernel::{Kernel, Shape, Signature, emit_with};
@@ -24,6 +24,29 @@ use quote::quote;
 pub struct ArmsCode {
     pub module: TokenStream,
     pub ops: Vec<(usize, &'static str, OpCount)>,
+    /// The arms (0-based) that run two at a time in their chain's two-lane kernels, in order of
+    /// the pair's first arm ([`lane_pairs`]).
+    pub lane_pairs: Vec<(usize, usize)>,
+}
+
+/// Arms paired for the two-lane kernels: each arm, in order, with the next arm not yet paired
+/// that uses the same chain (`arm_chain[i]`: arm `i`'s chain; `lanes[c]`: chain `c` has them).
+fn lane_pairs(arm_chain: &[usize], lanes: &[bool]) -> Vec<(usize, usize)> {
+    let mut taken = vec![false; arm_chain.len()];
+    let mut pairs = Vec::new();
+    for i in 0..arm_chain.len() {
+        if taken[i] || !lanes[arm_chain[i]] {
+            continue;
+        }
+        if let Some(j) =
+            (i + 1..arm_chain.len()).find(|&j| !taken[j] && arm_chain[j] == arm_chain[i])
+        {
+            taken[i] = true;
+            taken[j] = true;
+            pairs.push((i, j));
+        }
+    }
+    pairs
 }
 
 /// Emits `chain1…` (distinct chains, in order of first use) and `arm1…` for every arm of `pair`.
@@ -50,11 +73,16 @@ pub fn arms_code(pair: &Pair) -> ArmsCode {
     }
     let mut ops = Vec::new();
     for (i, &c) in arm_chain.iter().enumerate() {
-        let code = arm_module_code(pair, i, c, &chains[c].0);
+        let code = arm_module_code(pair, i, c, &chains[c].0, has_lanes(&chains[c].1));
         module.extend(code.module);
         ops.extend(code.ops.into_iter().map(|(k, o)| (i, k, o)));
     }
-    ArmsCode { module, ops }
+    let lanes: Vec<bool> = chains.iter().map(|(_, users)| has_lanes(users)).collect();
+    ArmsCode {
+        module,
+        ops,
+        lane_pairs: lane_pairs(&arm_chain, &lanes),
+    }
 }
 
 /// One mount-step kernel: its name and operation count.
@@ -125,6 +153,7 @@ fn mount_code(arm: &Arm, index: usize) -> Mount {
             matrix_args: &[(1, 3, 3)],
             inline: true,
             in_place: true,
+            lanes: None,
         },
         p == p_b && r == r_b,
     );
@@ -148,6 +177,7 @@ fn mount_code(arm: &Arm, index: usize) -> Mount {
             matrix_args: &[(0, 6, n)],
             inline: true,
             in_place: true,
+            lanes: None,
         },
         j_w == j_b,
     );
@@ -171,6 +201,7 @@ fn mount_code(arm: &Arm, index: usize) -> Mount {
             matrix_args: &[],
             inline: true,
             in_place: true,
+            lanes: None,
         },
         a_w == a_b,
     );
@@ -199,8 +230,15 @@ struct Wrapper {
     steps: Vec<Step>,
 }
 
-/// Emits `armK` for arm `index` of `pair`, whose chain is `chain_index` with kernels `chain`.
-fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainKernels) -> ArmCode {
+/// Emits `armK` for arm `index` of `pair`, whose chain is `chain_index` with kernels `chain`
+/// (and its two-lane kernels when `lanes`).
+fn arm_module_code(
+    pair: &Pair,
+    index: usize,
+    chain_index: usize,
+    chain: &ChainKernels,
+    lanes: bool,
+) -> ArmCode {
     let arm: &Arm = &pair.arms[index];
     let n = arm.joints.len();
     let mount = mount_code(arm, index);
@@ -262,6 +300,32 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
             (p, rot, j, a)
         }
     };
+    // The same mount steps on a `TipKinematics` (`Arm::mount_tip_kinematics`).
+    let mut mount_kin = TokenStream::new();
+    if has_pose {
+        mount_kin.extend(quote!(mount_pose(&mut kin.p, &mut kin.rot);));
+    }
+    if has_jac {
+        mount_kin.extend(quote!(mount_jacobian(&mut kin.jacobian);));
+    }
+    if has_motion {
+        mount_kin.extend(quote!(mount_motion(&mut kin.jacobian_dot_qd);));
+    }
+    if identity {
+        mount_kin.extend(quote!(let _ = kin;));
+    }
+    let lane_fns = lanes.then(|| {
+        quote! {
+            #[inline]
+            fn tip_kinematics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], qd: [&[f64; #dof]; 2]) -> [(::coopdyn_runtime::arm::Trig<#dof>, ::coopdyn_runtime::arm::TipKinematics<#dof>); 2] {
+                ::coopdyn_runtime::lanes::tip_kinematics_x2::<Self, B, #dof>(q, qd, super::#cm::tip_kinematics_trig_x2)
+            }
+            #[inline]
+            fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
+                ::coopdyn_runtime::lanes::inverse_dynamics_x2::<Self, B, #dof>(q, t, qd, qdd, super::#cm::inverse_dynamics_trig_x2)
+            }
+        }
+    });
     let tip_pose_body = if has_pose {
         quote! {
             let (mut p, mut rot) = super::#cm::tip_pose(q);
@@ -590,6 +654,12 @@ fn arm_module_code(pair: &Pair, index: usize, chain_index: usize, chain: &ChainK
                 fn inverse_dynamics_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof], qdd: &[f64; #dof]) -> [f64; #dof] {
                     inverse_dynamics_trig(q, &t.sin, &t.cos, qd, qdd)
                 }
+                const CHAIN: u64 = super::#cm::CHAIN;
+                #[inline]
+                fn mount_tip_kinematics(kin: &mut ::coopdyn_runtime::arm::TipKinematics<#dof>) {
+                    #mount_kin
+                }
+                #lane_fns
             }
 
             impl ::coopdyn_runtime::kernels::ArmKernels for Kernels {

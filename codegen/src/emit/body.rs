@@ -31,6 +31,9 @@ pub struct Args<'a> {
     pub names: &'a [&'a str],
     /// Columns of each slot's matrix argument; `0` (or no entry) for a flat array.
     pub cols: &'a [usize],
+    /// `Some(L)`: every argument and temporary is a `coopdyn_runtime::lanes::Lanes<L>` (a lane
+    /// kernel): constant outputs are splat, `√` and `sincos` are the lanes' own.
+    pub lanes: Option<usize>,
 }
 
 impl Args<'_> {
@@ -119,22 +122,39 @@ pub fn body(outputs: &[Expr], args: &Args) -> Body {
             }
             Step::Sqrt(a) => {
                 let a = args.operand(a);
-                quote!(let #id = ::libm::sqrt(#a);)
+                match args.lanes {
+                    None => quote!(let #id = ::libm::sqrt(#a);),
+                    Some(_) => quote!(let #id = #a.sqrt();),
+                }
             }
             Step::SinCos(a) => {
                 let a = args.operand(a);
                 let cid = temp(t + 1);
-                match (used.contains(t), used.contains(&(t + 1))) {
-                    (true, true) => quote!(let (#id, #cid) = ::libm::sincos(#a);),
-                    (true, false) => quote!(let #id = ::libm::sin(#a);),
-                    (false, true) => quote!(let #cid = ::libm::cos(#a);),
-                    (false, false) => quote!(),
+                let used = (used.contains(t), used.contains(&(t + 1)));
+                match (args.lanes, used) {
+                    (_, (false, false)) => quote!(),
+                    (None, (true, true)) => quote!(let (#id, #cid) = ::libm::sincos(#a);),
+                    (None, (true, false)) => quote!(let #id = ::libm::sin(#a);),
+                    (None, (false, true)) => quote!(let #cid = ::libm::cos(#a);),
+                    (Some(_), (true, true)) => quote!(let (#id, #cid) = #a.sincos();),
+                    (Some(_), (true, false)) => quote!(let #id = #a.sin();),
+                    (Some(_), (false, true)) => quote!(let #cid = #a.cos();),
                 }
             }
         };
         statements.extend(s);
     }
-    let outputs = prog.outputs.iter().map(|&o| args.operand(o)).collect();
+    let outputs = prog
+        .outputs
+        .iter()
+        .map(|&o| match (o, args.lanes) {
+            (Operand::Const(x), Some(l)) => {
+                let (x, l) = (literal(x), Literal::usize_unsuffixed(l));
+                quote!(::coopdyn_runtime::lanes::Lanes::<#l>::splat(#x))
+            }
+            _ => args.operand(o),
+        })
+        .collect();
     Body {
         statements,
         outputs,

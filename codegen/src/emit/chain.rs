@@ -7,7 +7,7 @@
 //! kernels on top of it (its mount applied to the kinematic outputs).
 
 use super::ident::chain_module;
-use super::kernel::{Kernel, Shape, emit};
+use super::kernel::{Kernel, Shape, Signature, emit, emit_with};
 use crate::algo::{
     JointVars, SLOT_COS, SLOT_Q, SLOT_QD, SLOT_QDD, SLOT_SIN, crba, jacobian, kinematics, rnea,
 };
@@ -27,6 +27,30 @@ pub struct ChainKernels {
     pub ops: Vec<(&'static str, OpCount)>,
     /// Gravity in the chain's base frame (m/s²), a literal of `bias` and `inverse_dynamics`.
     pub g_base: [f64; 3],
+    /// The two-lane forms of the kernels the tick runs ([`LANE_KERNELS`]), emitted only in a
+    /// chain that two or more arms use.
+    pub lane_items: TokenStream,
+}
+
+/// The kernels the tick runs per arm that get a two-lane form `<name>_x2` in a chain shared by
+/// several arms (`coopdyn_runtime::lanes`): `(kernel, lane form)`.
+pub const LANE_KERNELS: [(&str, &str); 2] = [
+    ("tip_kinematics_trig", "tip_kinematics_trig_x2"),
+    ("inverse_dynamics_trig", "inverse_dynamics_trig_x2"),
+];
+
+/// The doc line of every two-lane kernel (after the scalar kernel's).
+fn lane_note(scalar: &str) -> String {
+    format!(
+        "Two arms of this chain at once: lane `l` of every argument and result (`coopdyn_runtime::lanes::Lanes<2>`) is arm `l`'s, and each lane performs `{scalar}`'s operations in the same order (bit-identical to two calls; the operation count is per lane)."
+    )
+}
+
+/// FNV-1a of `text`: the chain's identity (`CHAIN`), the same on every build.
+fn chain_id(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 /// The kernels of a chain, in emission order; an arm's world-frame kernels have the same names.
@@ -169,6 +193,25 @@ pub fn chain_kernels(arm: &Arm, gravity: [f64; 3]) -> ChainKernels {
         fns.extend(tokens);
         ops.push((k.name, count));
     }
+    let mut lane_items = TokenStream::new();
+    for (scalar, lane_name) in LANE_KERNELS {
+        let Some(k) = kernels.iter().find(|k| k.name == scalar) else {
+            continue;
+        };
+        let mut doc = k.doc.clone();
+        doc.push(lane_note(scalar));
+        let lane = Kernel {
+            name: lane_name,
+            doc,
+            args: k.args,
+            returns: k.returns.clone(),
+        };
+        let sig = Signature {
+            lanes: Some(2),
+            ..Signature::default()
+        };
+        lane_items.extend(emit_with(&lane, &sig).0);
+    }
     let dof = Literal::usize_unsuffixed(n);
     let op_names = ops.iter().map(|(k, _)| *k);
     let op_totals = ops
@@ -186,6 +229,7 @@ pub fn chain_kernels(arm: &Arm, gravity: [f64; 3]) -> ChainKernels {
         items,
         ops,
         g_base,
+        lane_items,
     }
 }
 
@@ -194,6 +238,11 @@ fn file_name(arm: &Arm) -> String {
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_default()
+}
+
+/// A chain used by `users` gets the two-lane kernels: it has two or more arms.
+pub fn has_lanes(users: &[usize]) -> bool {
+    users.len() >= 2
 }
 
 /// `pub mod chainK { .. }` for distinct chain `index` (0-based), used by the arms `users`
@@ -247,10 +296,20 @@ pub fn chain_module_code(
     ];
     let module = chain_module(index);
     let items = &chain.items;
+    let id = Literal::u64_suffixed(chain_id(&chain.key));
+    let lanes = if has_lanes(users) {
+        chain.lane_items.clone()
+    } else {
+        TokenStream::new()
+    };
     quote! {
         #(#[doc = #doc])*
         pub mod #module {
+            /// This chain's identity (a hash of its kernels' text): the `Arm::CHAIN` of the arms
+            /// using it, which tells the runtime which arms can share the two-lane kernels.
+            pub const CHAIN: u64 = #id;
             #items
+            #lanes
         }
     }
 }

@@ -24,14 +24,18 @@ impl Shape {
     }
     /// The Rust type: `[f64; n]` or `[[f64; c]; r]`.
     pub fn ty(self) -> TokenStream {
+        self.ty_of(&quote!(f64))
+    }
+    /// `[elem; n]` or `[[elem; c]; r]`.
+    fn ty_of(self, elem: &TokenStream) -> TokenStream {
         match self {
             Shape::Vector(n) => {
                 let n = Literal::usize_unsuffixed(n);
-                quote!([f64; #n])
+                quote!([#elem; #n])
             }
             Shape::Matrix(r, c) => {
                 let (r, c) = (Literal::usize_unsuffixed(r), Literal::usize_unsuffixed(c));
-                quote!([[f64; #c]; #r])
+                quote!([[#elem; #c]; #r])
             }
         }
     }
@@ -71,6 +75,10 @@ pub struct Signature<'a> {
     /// shapes must match) instead of being returned: a kernel that transforms a result where it
     /// already lies.
     pub in_place: bool,
+    /// `Some(L)`: the lane form, every argument, temporary and result a
+    /// `coopdyn_runtime::lanes::Lanes<L>` (L arms of one chain at once, lane by lane the same
+    /// operations as the scalar form).
+    pub lanes: Option<usize>,
 }
 
 /// The emitted function and its operation count.
@@ -102,15 +110,23 @@ pub fn emit_with(k: &Kernel, sig: &Signature) -> (TokenStream, OpCount) {
         &Args {
             names: &names,
             cols: &cols,
+            lanes: sig.lanes,
         },
     );
+    let elem = match sig.lanes {
+        None => quote!(f64),
+        Some(l) => {
+            let l = Literal::usize_unsuffixed(l);
+            quote!(::coopdyn_runtime::lanes::Lanes<#l>)
+        }
+    };
     let mut at = 0;
     let mut values = Vec::new();
     let mut types = Vec::new();
     for (shape, exprs) in &k.returns {
         debug_assert_eq!(shape.len(), exprs.len());
         values.push(shape.value(&b.outputs[at..at + shape.len()]));
-        types.push(shape.ty());
+        types.push(shape.ty_of(&elem));
         at += shape.len();
     }
     let (ret_ty, ret_val) = if sig.in_place {
@@ -146,12 +162,12 @@ pub fn emit_with(k: &Kernel, sig: &Signature) -> (TokenStream, OpCount) {
         match matrix(*slot) {
             Some(&(_, r, c)) => {
                 debug_assert_eq!(r * c, *len);
-                let ty = Shape::Matrix(r, c).ty();
+                let ty = Shape::Matrix(r, c).ty_of(&elem);
                 quote!(#id: #by #ty)
             }
             None => {
                 let n = Literal::usize_unsuffixed(*len);
-                quote!(#id: #by [f64; #n])
+                quote!(#id: #by [#elem; #n])
             }
         }
     });

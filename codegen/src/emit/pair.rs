@@ -18,6 +18,7 @@ pub struct PairCode {
 /// `pub mod <name> { .. }` for `pair`; `input_hash` is stamped into its doc.
 pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
     let code = arms_code(pair);
+    let grouped = grouped_visits(pair, &code.lane_pairs);
     let (arms, mut ops) = (code.module, code.ops);
     let object = super::closed_chain::object_code(pair);
     let (object_module, object_methods) = (object.module, object.pair_methods);
@@ -133,6 +134,7 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
                 type Eps = ::nalgebra::SVector<f64, #nel>;
                 type Matrices = ::coopdyn_runtime::closed_chain::Matrices<#ntl, #nrl, #nel>;
                 #object_methods
+                #grouped
             }
 
             #[doc = #cc_doc]
@@ -170,4 +172,78 @@ pub fn pair_module_code(pair: &Pair, input_hash: u64) -> PairCode {
         }
     };
     PairCode { module, ops }
+}
+
+/// `Pair::for_each_arm` and `for_each_arm_mut` visiting the arms of `lane_pairs` two at a time
+/// (`arm_pair`, the two-lane kernels) and the others one at a time; nothing (the one-at-a-time
+/// defaults) when no arms pair up.
+fn grouped_visits(pair: &Pair, lane_pairs: &[(usize, usize)]) -> TokenStream {
+    if lane_pairs.is_empty() {
+        return TokenStream::new();
+    }
+    let m = pair.task_dim();
+    let mut at = Vec::new();
+    let (mut joints, mut null) = (0, 0);
+    for (i, a) in pair.arms.iter().enumerate() {
+        let (il, jl, nl) = (
+            Literal::usize_unsuffixed(i),
+            Literal::usize_unsuffixed(joints),
+            Literal::usize_unsuffixed(null),
+        );
+        at.push(
+            quote!(::coopdyn_runtime::closed_chain::ArmAt { index: #il, joints: #jl, null: #nl }),
+        );
+        joints += a.joints.len();
+        null += a.joints.len() - m;
+    }
+    let sizes = |i: usize| {
+        let n = pair.arms[i].joints.len();
+        (
+            Literal::usize_unsuffixed(n),
+            Literal::usize_unsuffixed(n - m),
+        )
+    };
+    let visits = |by: TokenStream| {
+        let mut calls = TokenStream::new();
+        let mut done = vec![false; pair.arms.len()];
+        for i in 0..pair.arms.len() {
+            if done[i] {
+                continue;
+            }
+            let (a, field_a) = (arm_module(i), Literal::usize_unsuffixed(i));
+            let (n, k) = sizes(i);
+            let at_a = &at[i];
+            match lane_pairs.iter().find(|p| p.0 == i) {
+                Some(&(_, j)) => {
+                    done[j] = true;
+                    let (b, field_b, at_b) = (arm_module(j), Literal::usize_unsuffixed(j), &at[j]);
+                    calls.extend(quote! {
+                        v.arm_pair::<#a::Kernels, #b::Kernels, #n, #k>([#at_a, #at_b], #by states.#field_a, #by states.#field_b);
+                    });
+                }
+                None => calls.extend(quote! {
+                    v.arm::<#a::Kernels, #n, #k>(#at_a, #by states.#field_a);
+                }),
+            }
+        }
+        calls
+    };
+    let (ml, nal) = (
+        Literal::usize_unsuffixed(m),
+        Literal::usize_unsuffixed(pair.arms.len()),
+    );
+    let (shared, unique) = (visits(quote!(&)), visits(quote!(&mut)));
+    let states = quote!(<<Self as ::coopdyn_runtime::closed_chain::Pair<#ml, #nal>>::Arms as ::coopdyn_runtime::closed_chain::ArmSet<#ml, #nal>>::States);
+    quote! {
+        /// The arms with the same chain two at a time (its two-lane kernels), the others one at a time.
+        #[inline(always)]
+        fn for_each_arm<V: ::coopdyn_runtime::closed_chain::ArmVisitor<#ml>>(states: &#states, v: &mut V) {
+            #shared
+        }
+        /// As `for_each_arm`, updating the states.
+        #[inline(always)]
+        fn for_each_arm_mut<V: ::coopdyn_runtime::closed_chain::ArmVisitorMut<#ml>>(states: &mut #states, v: &mut V) {
+            #unique
+        }
+    }
 }

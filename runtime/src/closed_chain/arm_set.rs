@@ -59,6 +59,19 @@ pub trait ArmVisitor<const M: usize> {
         at: ArmAt,
         state: &ArmState<N, M, K>,
     );
+    /// Called for two arms of the same size at once ([`Pair::for_each_arm`](super::Pair::for_each_arm)
+    /// groups arms that share their chain's kernels), for steps that run them in lanes; by
+    /// default [`ArmVisitor::arm`] on each.
+    #[inline(always)]
+    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: [ArmAt; 2],
+        a: &ArmState<N, M, K>,
+        b: &ArmState<N, M, K>,
+    ) {
+        self.arm::<A, N, K>(at[0], a);
+        self.arm::<B, N, K>(at[1], b);
+    }
 }
 
 /// A per-arm step that updates the arm's state.
@@ -69,6 +82,17 @@ pub trait ArmVisitorMut<const M: usize> {
         at: ArmAt,
         state: &mut ArmState<N, M, K>,
     );
+    /// [`ArmVisitor::arm_pair`], updating the states.
+    #[inline(always)]
+    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: [ArmAt; 2],
+        a: &mut ArmState<N, M, K>,
+        b: &mut ArmState<N, M, K>,
+    ) {
+        self.arm::<A, N, K>(at[0], a);
+        self.arm::<B, N, K>(at[1], b);
+    }
 }
 
 /// A per-arm step that needs only the arm's kernels and sizes (no state): tools that call the

@@ -160,12 +160,29 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
         cfg: &Config,
         place: impl FnOnce(&mut crate::arm::TipKinematics<N>),
     ) {
+        let trig = A::trig(q);
+        let kin = A::tip_kinematics_trig(q, &trig, qd);
+        self.update_factors_from(q, qd, trig, kin, cfg, place);
+    }
+
+    /// [`ArmState::update_factors_with`] from the joints' trigonometry and tip kinematics computed
+    /// already (`A::trig(q)`, `A::tip_kinematics_trig`): the tick computes those of two arms of one
+    /// chain together ([`Arm::tip_kinematics_x2`]).
+    #[inline(always)]
+    pub fn update_factors_from(
+        &mut self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        trig: crate::arm::Trig<N>,
+        mut kin: crate::arm::TipKinematics<N>,
+        cfg: &Config,
+        place: impl FnOnce(&mut crate::arm::TipKinematics<N>),
+    ) {
         let () = Self::CHECK;
         let st = self;
         st.q = *q;
         st.qd = *qd;
-        st.trig = A::trig(q);
-        let mut kin = A::tip_kinematics_trig(q, &st.trig, qd);
+        st.trig = trig;
         place(&mut kin);
         st.tip.p = kin.p;
         st.tip.rot = kin.rot;

@@ -23,24 +23,66 @@ struct JointTorques<'a, const M: usize, const NA: usize> {
     out: &'a mut [f64],
 }
 
-impl<const M: usize, const NA: usize> ArmVisitor<M> for JointTorques<'_, M, NA> {
+impl<const M: usize, const NA: usize> JointTorques<'_, M, NA> {
+    /// Arm `at`'s `q̈`: `J q̈ = acc` plus the null-space motion `Z ξ`, `ξ = τ_p,null − Ẇ q̇`
+    /// (nothing for `K = 0`).
     #[inline(always)]
-    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt, s: &ArmState<N, M, K>) {
+    fn joint_accel<const N: usize, const K: usize>(
+        &self,
+        at: ArmAt,
+        s: &ArmState<N, M, K>,
+    ) -> [f64; N] {
         let zero = SVector::zeros();
-        let (acc, f) = (
-            self.acc.get(at.index).unwrap_or(&zero),
-            self.f.get(at.index).unwrap_or(&zero),
-        );
-        // Null-space motion Z_i ξ_i, ξ_i = τ_p,null,i − Ẇ_i q̇_i (nothing for K_i = 0).
+        let acc = self.acc.get(at.index).unwrap_or(&zero);
         let xi = SVector::<f64, K>::from_fn(|i, _| {
             self.null_accel.get(at.null + i).copied().unwrap_or(0.0) - s.wdot_qd[i]
         });
         let qdd = s.task_and_null_accel(acc, &xi);
-        let id = A::inverse_dynamics_trig(&s.q, &s.trig, &s.qd, &core::array::from_fn(|i| qdd[i]));
+        core::array::from_fn(|i| qdd[i])
+    }
+
+    /// `τ = id + Jᵀ f` into arm `at`'s entries of the output.
+    #[inline(always)]
+    fn write<const N: usize, const K: usize>(
+        &mut self,
+        at: ArmAt,
+        s: &ArmState<N, M, K>,
+        id: &[f64; N],
+    ) {
+        let zero = SVector::zeros();
+        let f = self.f.get(at.index).unwrap_or(&zero);
         let t = s.j.transpose() * f;
         for (i, out) in sub_mut(self.out, at.joints, N).iter_mut().enumerate() {
             *out = id[i] + t[i];
         }
+    }
+}
+
+impl<const M: usize, const NA: usize> ArmVisitor<M> for JointTorques<'_, M, NA> {
+    #[inline(always)]
+    fn arm<A: Arm<N>, const N: usize, const K: usize>(&mut self, at: ArmAt, s: &ArmState<N, M, K>) {
+        let qdd = self.joint_accel(at, s);
+        let id = A::inverse_dynamics_trig(&s.q, &s.trig, &s.qd, &qdd);
+        self.write(at, s, &id);
+    }
+
+    /// Both arms' inverse dynamics in lanes ([`Arm::inverse_dynamics_x2`]).
+    #[inline(always)]
+    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: [ArmAt; 2],
+        a: &ArmState<N, M, K>,
+        b: &ArmState<N, M, K>,
+    ) {
+        let qdd = [self.joint_accel(at[0], a), self.joint_accel(at[1], b)];
+        let [ia, ib] = A::inverse_dynamics_x2::<B>(
+            [&a.q, &b.q],
+            [&a.trig, &b.trig],
+            [&a.qd, &b.qd],
+            [&qdd[0], &qdd[1]],
+        );
+        self.write(at[0], a, &ia);
+        self.write(at[1], b, &ib);
     }
 }
 
@@ -55,7 +97,7 @@ pub(crate) fn joint_torques<P: Pair<M, NA>, const M: usize, const NA: usize>(
 ) -> P::Joints {
     let mut tau = P::Joints::ZERO;
     let null_accel = tau_p.as_flat().get(M..).unwrap_or(&[]);
-    <P::Arms as ArmSet<M, NA>>::for_each(
+    P::for_each_arm(
         arms,
         &mut JointTorques {
             acc,

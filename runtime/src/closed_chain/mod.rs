@@ -80,6 +80,24 @@ pub trait Pair<const M: usize, const NA: usize>: 'static {
         object::generic_object_kinematics::<Self, M, NA>(tips)
     }
 
+    /// Calls `v` with every arm (pair.toml order), arms that share their chain's kernels two at a
+    /// time ([`ArmVisitor::arm_pair`]) so that the tick's per-arm steps run them in lanes
+    /// ([`crate::lanes`]). Generated pairs group their arms so; the default visits them one at a
+    /// time ([`ArmSet::for_each`]).
+    #[inline(always)]
+    fn for_each_arm<V: ArmVisitor<M>>(states: &<Self::Arms as ArmSet<M, NA>>::States, v: &mut V) {
+        <Self::Arms as ArmSet<M, NA>>::for_each(states, v)
+    }
+
+    /// [`Pair::for_each_arm`], updating the states.
+    #[inline(always)]
+    fn for_each_arm_mut<V: ArmVisitorMut<M>>(
+        states: &mut <Self::Arms as ArmSet<M, NA>>::States,
+        v: &mut V,
+    ) {
+        <Self::Arms as ArmSet<M, NA>>::for_each_mut(states, v)
+    }
+
     /// Per-arm task accelerations and contact wrenches for a commanded object acceleration `xdd`
     /// and internal wrench `eps` (the `M(N − 1)` entries of `ε`) ([`object`]); generated pairs
     /// emit this as a kernel.

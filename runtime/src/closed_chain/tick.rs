@@ -81,6 +81,21 @@ impl<const M: usize> ArmVisitorMut<M> for UpdateFactors<'_> {
         let qd = segment::<N>(self.qd, at.joints);
         state.update_factors::<A>(&q, &qd, self.cfg);
     }
+
+    /// Both arms' tip kinematics in lanes ([`Arm::tip_kinematics_x2`]), then each arm's factors.
+    #[inline(always)]
+    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: [ArmAt; 2],
+        a: &mut ArmState<N, M, K>,
+        b: &mut ArmState<N, M, K>,
+    ) {
+        let q = at.map(|at| segment::<N>(self.q, at.joints));
+        let qd = at.map(|at| segment::<N>(self.qd, at.joints));
+        let [(ta, ka), (tb, kb)] = A::tip_kinematics_x2::<B>([&q[0], &q[1]], [&qd[0], &qd[1]]);
+        a.update_factors_from(&q[0], &qd[0], ta, ka, self.cfg, |_| {});
+        b.update_factors_from(&q[1], &qd[1], tb, kb, self.cfg, |_| {});
+    }
 }
 
 /// Every arm's null-space rate ([`ArmState::update_null_rate`]).
@@ -150,7 +165,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
             status |= Status::JOINT_LIMIT;
         }
         // The null-space rates last (see `ArmState::update_factors`).
-        <P::Arms as ArmSet<M, NA>>::for_each_mut(&mut ts.arms, update);
+        P::for_each_arm_mut(&mut ts.arms, update);
         let object = P::object_kinematics(&<P::Arms as ArmSet<M, NA>>::tips(&ts.arms));
         let closure = ClosureErrors::of::<M, NA>(&object, P::MODEL.planar);
         ts.status = assess::<P, M, NA>(status, &ts.arms, &closure, cfg);
