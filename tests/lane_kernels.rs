@@ -1,7 +1,9 @@
 //! The two-lane kernels the tick runs for arms that share a chain (`Arm::tip_kinematics_x2`,
 //! `Arm::inverse_dynamics_x2` on the chain's generated `_x2` kernels) against the scalar kernels
-//! one after the other, bit for bit, on 1000 random states of every pair of arms the generated
-//! pair groups (finite, large and non-finite joint values among them); and the grouped visit
+//! of each arm, bit for bit on the same sines and cosines, on 1000 random states of every pair of
+//! arms the generated pair groups (finite, large and non-finite joint values among them); the
+//! lanes' sines and cosines against the scalar `Arm::trig` (libm) to one ulp of 1, the same
+//! non-finite values where those are; and the grouped visit
 //! (`Pair::for_each_arm`, `for_each_arm_mut`) reaches every arm exactly once, at its place, with
 //! the expected arms paired.
 //!
@@ -20,14 +22,23 @@ use support::{random_q, random_vec, task_dim};
 
 const STATES: usize = 1000;
 
-/// Every entry's bits (so `-0.0 ≠ 0.0`, and a NaN equals only a NaN of the same payload).
+/// Every entry's bits (so `-0.0 ≠ 0.0`), every NaN as one: the compiler may swap the operands of
+/// a commutative operation, which changes which NaN an operation on two NaNs returns.
+fn bits(x: f64) -> u64 {
+    if x.is_nan() {
+        f64::NAN.to_bits()
+    } else {
+        x.to_bits()
+    }
+}
+
 fn tip_bits<const N: usize>(t: &Trig<N>, k: &TipKinematics<N>) -> Vec<u64> {
     let mut v: Vec<f64> = t.sin.iter().chain(&t.cos).copied().collect();
     v.extend(k.p);
     v.extend(k.rot.iter().flatten());
     v.extend(k.jacobian.iter().flatten());
     v.extend(k.jacobian_dot_qd);
-    v.iter().map(|x| x.to_bits()).collect()
+    v.iter().map(|&x| bits(x)).collect()
 }
 
 /// Random inputs of arm `A`: mostly inside its limits, every 50th state far outside them, every
@@ -57,12 +68,25 @@ fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) {
         let [qb, qdb, qddb] = inputs::<B, N>(&mut rng, i + 1);
         let lane = A::tip_kinematics_x2::<B>([&qa, &qb], [&qda, &qdb]);
         let one = lanes::tip_kinematics_one_by_one::<A, B, N>([&qa, &qb], [&qda, &qdb]);
+        // The scalar kernels on the lanes' trigonometry.
+        let scalar_kin = [
+            A::tip_kinematics_trig(&qa, &lane[0].0, &qda),
+            B::tip_kinematics_trig(&qb, &lane[1].0, &qdb),
+        ];
         for l in 0..2 {
             assert_eq!(
                 tip_bits(&lane[l].0, &lane[l].1),
-                tip_bits(&one[l].0, &one[l].1),
+                tip_bits(&lane[l].0, &scalar_kin[l]),
                 "{label}: tip_kinematics_x2 lane {l} differs at state {i}"
             );
+            let (t, r) = (&lane[l].0, &one[l].0);
+            for (x, y) in t.sin.iter().chain(&t.cos).zip(r.sin.iter().chain(&r.cos)) {
+                let close = (x - y).abs() <= f64::EPSILON || (x.is_nan() && y.is_nan());
+                assert!(
+                    close,
+                    "{label}: lane {l} trigonometry {x} vs libm {y} at state {i}"
+                );
+            }
         }
         let (ta, tb) = (&one[0].0, &one[1].0);
         let tau = A::inverse_dynamics_x2::<B>([&qa, &qb], [ta, tb], [&qda, &qdb], [&qdda, &qddb]);
@@ -72,8 +96,8 @@ fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) {
         ];
         for l in 0..2 {
             let (x, y): (Vec<u64>, Vec<u64>) = (
-                tau[l].iter().map(|v| v.to_bits()).collect(),
-                scalar[l].iter().map(|v| v.to_bits()).collect(),
+                tau[l].iter().map(|&v| bits(v)).collect(),
+                scalar[l].iter().map(|&v| bits(v)).collect(),
             );
             assert_eq!(
                 x, y,

@@ -89,8 +89,10 @@ pub trait Arm<const N: usize> {
     fn mount_tip_kinematics(_kin: &mut TipKinematics<N>) {}
     /// [`Arm::trig`] and [`Arm::tip_kinematics_trig`] of this arm at `(q[0], q̇[0])` and of arm `B`
     /// at `(q[1], q̇[1])`. Generated arms run both in the two lanes of their chain's
-    /// `tip_kinematics_trig_x2` when `B` shares the chain, bit-identical to the two calls one after
-    /// the other (the default, [`crate::lanes::tip_kinematics_one_by_one`]).
+    /// `tip_kinematics_trig_x2` when `B` shares the chain (the joints' sines and cosines from
+    /// [`crate::lanes::trig::sincos`], libm's to rounding; the kinematics bit for bit the scalar
+    /// kernels' on them); by default the two calls one after the other
+    /// ([`crate::lanes::tip_kinematics_one_by_one`]).
     fn tip_kinematics_x2<B: Arm<N>>(
         q: [&[f64; N]; 2],
         qd: [&[f64; N]; 2],

@@ -46,6 +46,8 @@ const RUNTIME_FILES: &[(&str, &str)] = sources!("runtime":
     "src/closed_chain/tracking.rs",
     "src/formation.rs",
     "src/kernels.rs",
+    "src/lanes/mod.rs",
+    "src/lanes/trig.rs",
     "src/lib.rs",
     "src/model.rs",
 );

@@ -104,6 +104,25 @@ impl<const M: usize> ArmVisitorMut<M> for PlaceOnBase<'_> {
         state.update_factors_with::<A>(&q, &qd, self.cfg, |kin| frame.place(kin, &qd));
         state.tip.twist += frame.twist_at::<M>(&state.tip.p);
     }
+
+    /// Both arms' base-frame tip kinematics in lanes ([`Arm::tip_kinematics_x2`]), then each
+    /// placed and factorised as in [`Self::arm`].
+    #[inline(always)]
+    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
+        &mut self,
+        at: [ArmAt; 2],
+        a: &mut ArmState<N, M, K>,
+        b: &mut ArmState<N, M, K>,
+    ) {
+        let q = at.map(|at| segment::<N>(self.q, at.joints));
+        let qd = at.map(|at| segment::<N>(self.qd, at.joints));
+        let [(ta, ka), (tb, kb)] = A::tip_kinematics_x2::<B>([&q[0], &q[1]], [&qd[0], &qd[1]]);
+        let frame = self.frame;
+        for (state, q, qd, t, k) in [(a, &q[0], &qd[0], ta, ka), (b, &q[1], &qd[1], tb, kb)] {
+            state.update_factors_from(q, qd, t, k, self.cfg, |kin| frame.place(kin, qd));
+            state.tip.twist += frame.twist_at::<M>(&state.tip.p);
+        }
+    }
 }
 
 impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA> {

@@ -7,10 +7,15 @@
 //!
 //! [`tip_kinematics_x2`] and [`inverse_dynamics_x2`] are what generated arms call from
 //! [`Arm::tip_kinematics_x2`] and [`Arm::inverse_dynamics_x2`]: gather two arms' inputs into lanes,
-//! run the chain's `_x2` kernel, scatter the lanes back (and apply each arm's mount).
+//! run the chain's `_x2` kernel, scatter the lanes back (and apply each arm's mount). The joints'
+//! sines and cosines come from [`trig::sincos`], branch-free in lanes as well (libm's values to
+//! rounding: the one step that is not bit for bit the scalar path).
 
 use crate::arm::{Arm, TipKinematics, Trig};
+use crate::model::JointKind;
 use core::ops::{Add, Div, Mul, Neg, Sub};
+
+pub mod trig;
 
 /// `L` values, one per lane, with lane-wise arithmetic.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -172,9 +177,10 @@ pub fn tip_kinematics_one_by_one<A: Arm<N>, B: Arm<N>, const N: usize>(
     [(ta, ka), (tb, kb)]
 }
 
-/// The same as [`tip_kinematics_one_by_one`] (bit for bit) with the chain's two-lane kernel
-/// `kernel` when `A` and `B` share it ([`same_chain`]): each arm's trigonometry, both arms'
-/// base-frame tip kinematics in one call, then each arm's mount ([`Arm::mount_tip_kinematics`]).
+/// [`tip_kinematics_one_by_one`] with the chain's two-lane kernel `kernel` when `A` and `B` share
+/// it ([`same_chain`]): both arms' joint trigonometry in lanes ([`trig::sincos`]: libm's to
+/// rounding), both arms' base-frame tip kinematics in one call (bit for bit the scalar kernel's on
+/// those sines and cosines), then each arm's mount ([`Arm::mount_tip_kinematics`]).
 #[inline(always)]
 pub fn tip_kinematics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
     q: [&[f64; N]; 2],
@@ -184,18 +190,30 @@ pub fn tip_kinematics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
     if !same_chain::<A, B, N>() {
         return tip_kinematics_one_by_one::<A, B, N>(q, qd);
     }
-    let trig = [A::trig(q[0]), B::trig(q[1])];
-    let (p, rot, jacobian, jdqd) = kernel(
-        &Lanes::gather(q),
-        &Lanes::gather([&trig[0].sin, &trig[1].sin]),
-        &Lanes::gather([&trig[0].cos, &trig[1].cos]),
-        &Lanes::gather(qd),
-    );
+    let q_lanes = Lanes::gather(q);
+    let (sin, cos) = joint_trig::<A, N>(&q_lanes);
+    let (p, rot, jacobian, jdqd) = kernel(&q_lanes, &sin, &cos, &Lanes::gather(qd));
     let [mut ka, mut kb] = split_tip_kinematics(&p, &rot, &jacobian, &jdqd);
     A::mount_tip_kinematics(&mut ka);
     B::mount_tip_kinematics(&mut kb);
-    let [ta, tb] = trig;
-    [(ta, ka), (tb, kb)]
+    let ([sa, sb], [ca, cb]) = (split(&sin), split(&cos));
+    [
+        (Trig { sin: sa, cos: ca }, ka),
+        (Trig { sin: sb, cos: cb }, kb),
+    ]
+}
+
+/// Two arms' joint trigonometry (`Arm::trig`, arms of chain `A`) in lanes: [`trig::sincos_each`]
+/// for the revolute joints (libm's values to rounding), 0 and 1 for the prismatic ones.
+#[inline(always)]
+fn joint_trig<A: Arm<N>, const N: usize>(q: &[Lanes<2>; N]) -> ([Lanes<2>; N], [Lanes<2>; N]) {
+    let (mut sin, mut cos) = trig::sincos_each(q);
+    for k in 0..N {
+        if !matches!(A::MODEL.joints.get(k), Some(j) if j.kind == JointKind::Revolute) {
+            (sin[k], cos[k]) = (Lanes::splat(0.0), Lanes::splat(1.0));
+        }
+    }
+    (sin, cos)
 }
 
 /// The two lanes of a `tip_kinematics_trig_x2` result as two `TipKinematics`, in one pass over
