@@ -53,6 +53,10 @@ enum Command {
         /// The table's machine line.
         #[arg(long)]
         machine: Option<String>,
+        /// How coopdyn and the baseline were built, for the table's first line (default: the
+        /// plain `cargo build --release` and the baseline's C++ -O3).
+        #[arg(long)]
+        build: Option<String>,
     },
     /// Run a scenario on a bundled pair in the closed-loop simulator; write a CSV and PNG plots.
     Simulate {
@@ -117,13 +121,17 @@ fn main() -> ExitCode {
             pinocchio,
             date,
             machine,
+            build,
         }) => cli::bench::dispatch(
             pair.as_deref(),
             &cli::bench::Options { iterations, states },
             table,
             &pinocchio,
-            date.as_deref(),
-            machine.as_deref(),
+            &cli::bench_table::Sitting {
+                date: date.as_deref(),
+                machine: machine.as_deref(),
+                build: build.as_deref(),
+            },
         ),
         Some(Command::Simulate {
             pair,

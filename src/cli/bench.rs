@@ -203,11 +203,10 @@ pub fn dispatch(
     opts: &Options,
     table: bool,
     pinocchio: &[String],
-    date: Option<&str>,
-    machine: Option<&str>,
+    sitting: &super::bench_table::Sitting,
 ) -> Result<(), String> {
     match (table, pair) {
-        (true, None) => super::bench_table::run(opts, pinocchio, date, machine),
+        (true, None) => super::bench_table::run(opts, pinocchio, sitting),
         (true, Some(_)) => Err("--table covers every compiled-in pair; drop --pair".into()),
         (false, Some(name)) => run(name, opts),
         (false, None) => Err("bench needs --pair NAME (see `coopdyn pairs`) or --table".into()),

@@ -99,24 +99,31 @@ fn ratio(ours: f64, theirs: Option<f64>, target: Option<f64>) -> String {
     }
 }
 
+/// Where and how the table was measured (its first line).
+pub struct Sitting<'a> {
+    pub date: Option<&'a str>,
+    pub machine: Option<&'a str>,
+    /// How both sides were built; `None`: [`DEFAULT_BUILD`].
+    pub build: Option<&'a str>,
+}
+
+/// The table's build line by default.
+pub const DEFAULT_BUILD: &str = "`cargo build --release` (no target-cpu flags); coopdyn and the \
+     Pinocchio baseline (C++ -O3, `pin_tick`)";
+
 /// `coopdyn bench --table`. `pinocchio` holds `PAIR=FILE` (the tick baseline `pin_tick`'s output)
 /// and `PAIR.armK=FILE` (`scripts/pin_kernels.cpp`'s per-arm kernels; preferred for the kernels).
-pub fn run(
-    opts: &Options,
-    pinocchio: &[String],
-    date: Option<&str>,
-    machine: Option<&str>,
-) -> Result<(), String> {
+pub fn run(opts: &Options, pinocchio: &[String], sitting: &Sitting) -> Result<(), String> {
     let baselines = parse_pinocchio(pinocchio)?;
     print_line(&format!(
-        "Measured {} on {}, `cargo build --release` (no target-cpu flags); coopdyn and the \
-         Pinocchio baseline (C++ -O3, `pin_tick`) run back to back. ns = mean per call of a \
+        "Measured {} on {}, {} run back to back. ns = mean per call of a \
          batch cycling through {} closure-consistent states, best of 15 batches of ~5 ms (the full \
          tick: best of {TICK_ROUNDS} such measurements, interleaved across the pairs; Pinocchio: \
          best of 5 batches of 200000 calls); ratio = Pinocchio ns / coopdyn ns. Regenerate with \
          `scripts/bench_table.sh`.",
-        date.unwrap_or("(date not given)"),
-        machine.unwrap_or("(machine not given)"),
+        sitting.date.unwrap_or("(date not given)"),
+        sitting.machine.unwrap_or("(machine not given)"),
+        sitting.build.unwrap_or(DEFAULT_BUILD),
         opts.states
     ))?;
     let mut ticks: Vec<(String, f64)> = Vec::new();

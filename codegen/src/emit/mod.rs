@@ -5,6 +5,7 @@
 //! (`ident`), the compile-time list of pairs (`pair_list`); `generate` formats the whole file.
 
 pub mod arm;
+pub mod arm_impls;
 pub mod body;
 pub mod chain;
 pub mod closed_chain;
