@@ -3,7 +3,8 @@
 //! differences of `W(q) q̇` along `q(t) = q + t q̇` (constant `q̇`, so `d/dt (W q̇) = Ẇ q̇`), on 1000
 //! random states per arm (`ArmState::new`: `update_factors`, then `update_null_rate`); and the tick's
 //! own state (`ClosedChain::tick_state`, which runs `update_null_rate` for every arm after the
-//! object's kinematics) carrying the same `Ẇ q̇` as `ArmState::new`, bit for bit, on every arm.
+//! object's kinematics) carrying the same `Ẇ q̇` as `ArmState::new`'s steps on the tick's sines and
+//! cosines, bit for bit, on every arm (arms that share a chain get those from the lanes).
 //! Also `J⁺ᵀ q̇` from the factors (the solve the rate uses) by the residual of
 //! `Jᵀ y = q̇ − n nᵀq̇`. Nothing else checks `Ẇ q̇` independently: the paper form of the control law
 //! and the inverse-dynamics form take it from the same state, the closed-loop check cancels it, and
@@ -116,8 +117,8 @@ impl<const M: usize> KernelVisitor<M> for RedundantArms {
     }
 }
 
-/// Every arm of the tick's state against `ArmState::new` on its own joints: the same `Ẇ q̇`, bit
-/// for bit; counts the arms with a nonzero rate.
+/// Every arm of the tick's state against `ArmState::new`'s steps on its own joints (and the tick's
+/// sines and cosines): the same `Ẇ q̇`, bit for bit; counts the arms with a nonzero rate.
 struct SameRate<'a> {
     q: &'a [f64],
     qd: &'a [f64],
@@ -135,7 +136,13 @@ impl<const M: usize> ArmVisitor<M> for SameRate<'_> {
             segment::<N>(self.q, at.joints),
             segment::<N>(self.qd, at.joints),
         );
-        let a = ArmState::<N, M, K>::new::<A>(&q, &qd, self.cfg);
+        // `ArmState::new`'s steps on the tick's trigonometry: the tick computes the sines and
+        // cosines of arms that share a chain in lanes (`coopdyn_runtime::lanes::trig`, libm's to
+        // rounding), and everything after them bit for bit as the arm alone would.
+        let mut a = ArmState::<N, M, K>::EMPTY;
+        let kin = A::tip_kinematics_trig(&q, &ts.trig, &qd);
+        a.update_factors_from(&q, &qd, ts.trig, kin, self.cfg, |_| {});
+        a.update_null_rate();
         assert_eq!(
             ts.wdot_qd,
             a.wdot_qd,
