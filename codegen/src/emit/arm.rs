@@ -25,7 +25,7 @@ pub struct ArmsCode {
     pub module: TokenStream,
     pub ops: Vec<(usize, &'static str, OpCount)>,
     /// The arms (0-based) that run two at a time in their chain's two-lane kernels, in order of
-    /// the pair's first arm ([`lane_pairs`]).
+    /// the pair's first arm (see `lane_pairs` below).
     pub lane_pairs: Vec<(usize, usize)>,
 }
 
