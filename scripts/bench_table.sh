@@ -45,7 +45,7 @@ if [ -n "$native" ]; then
   # -DEIGEN_DONT_VECTORIZE did not help): the native table then has no Pinocchio columns (a
   # warning says so) until Pinocchio itself is built for the target.
   cxxflags=(-march=native)
-  build_line=(--build '`RUSTFLAGS="-C target-cpu=native" cargo build --release`; coopdyn and the Pinocchio baseline (C++ -O3 -march=native, `pin_tick`)')
+  build_line=(--build '`RUSTFLAGS="-C target-cpu=native" cargo build --release`; coopdyn and, where its programs run, the Pinocchio baseline (C++ -O3 -march=native, `pin_tick`)')
 fi
 
 CARGO_TARGET_DIR=$target cargo build --release --features "$features" --bin coopdyn

@@ -46,13 +46,6 @@ fn lane_note(scalar: &str) -> String {
     )
 }
 
-/// FNV-1a of `text`: the chain's identity (`CHAIN`), the same on every build.
-fn chain_id(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// The kernels of a chain, in emission order; an arm's world-frame kernels have the same names.
 pub const KERNELS: [&str; 13] = [
     "tip_pose",
@@ -296,7 +289,7 @@ pub fn chain_module_code(
     ];
     let module = chain_module(index);
     let items = &chain.items;
-    let id = Literal::u64_suffixed(chain_id(&chain.key));
+    let id = Literal::u64_suffixed(super::fnv1a(super::FNV_START, chain.key.as_bytes()));
     let lanes = if has_lanes(users) {
         chain.lane_items.clone()
     } else {

@@ -21,18 +21,23 @@ use crate::model::Pair;
 use crate::sym::OpCount;
 use quote::quote;
 
-/// FNV-1a, 64 bit: a small, stable hash of the generator's inputs (file contents only, so the
+/// The FNV-1a (64 bit) offset basis: `fnv1a(FNV_START, bytes)` hashes `bytes`.
+pub const FNV_START: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a, 64 bit, continued from `h` over `bytes`: a small hash that is the same on every build.
+pub fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// [`fnv1a`] of the generator's inputs, each followed by a zero byte (file contents only, so the
 /// stamp does not depend on where the checkout lives).
 pub fn input_hash(pair: &Pair) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for path in &pair.inputs {
+    pair.inputs.iter().fold(FNV_START, |h, path| {
         let bytes = std::fs::read(path).unwrap_or_default();
-        for b in bytes.iter().chain(b"\0") {
-            h ^= *b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    h
+        fnv1a(fnv1a(h, &bytes), b"\0")
+    })
 }
 
 /// The generated source for a set of pairs and the operation counts `(pair, arm, kernel, ops)`

@@ -68,21 +68,6 @@ impl<const L: usize> Lanes<L> {
     pub fn gather<const N: usize>(x: [&[f64; N]; L]) -> [Self; N] {
         core::array::from_fn(|k| Lanes(core::array::from_fn(|l| x[l][k])))
     }
-
-    /// Lane `l` of every entry (`l < L`).
-    #[inline(always)]
-    pub fn lane<const N: usize>(x: &[Self; N], l: usize) -> [f64; N] {
-        x.map(|v| v.0[l])
-    }
-
-    /// Lane `l` of every entry of a matrix.
-    #[inline(always)]
-    pub fn lane_matrix<const R: usize, const C: usize>(
-        x: &[[Self; C]; R],
-        l: usize,
-    ) -> [[f64; C]; R] {
-        core::array::from_fn(|r| Self::lane(&x[r], l))
-    }
 }
 
 /// `Lanes ∘ Lanes`, `Lanes ∘ f64` and `f64 ∘ Lanes`, lane by lane.
@@ -351,13 +336,10 @@ mod tests {
     }
 
     #[test]
-    fn gather_and_lane_are_inverse() {
+    fn gather_and_split_are_inverse() {
         let (a, b) = ([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]);
         let g = Lanes::gather([&a, &b]);
         assert_eq!(g[1], Lanes([2.0, 5.0]));
-        assert_eq!(Lanes::lane(&g, 0), a);
-        assert_eq!(Lanes::lane(&g, 1), b);
-        let m = [g, g];
-        assert_eq!(Lanes::lane_matrix(&m, 1), [b, b]);
+        assert_eq!(split(&g), [a, b]);
     }
 }
