@@ -146,28 +146,16 @@ impl<const N: usize, const M: usize, const K: usize> ArmState<N, M, K> {
     /// is final after this.
     #[inline(always)]
     pub fn update_factors<A: Arm<N>>(&mut self, q: &[f64; N], qd: &[f64; N], cfg: &Config) {
-        self.update_factors_with::<A>(q, qd, cfg, |_| {});
-    }
-
-    /// [`ArmState::update_factors`] with the tip kinematics rewritten by `place` before anything
-    /// reads them: the moving-base layer takes them from the base frame to the world there
-    /// (`moving_base::BaseFrame::place`). `tip.twist` is then `J q̇` of the rewritten `J`.
-    #[inline(always)]
-    pub fn update_factors_with<A: Arm<N>>(
-        &mut self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        cfg: &Config,
-        place: impl FnOnce(&mut crate::arm::TipKinematics<N>),
-    ) {
         let trig = A::trig(q);
         let kin = A::tip_kinematics_trig(q, &trig, qd);
-        self.update_factors_from(q, qd, trig, kin, cfg, place);
+        self.update_factors_from(q, qd, trig, kin, cfg, |_| {});
     }
 
-    /// [`ArmState::update_factors_with`] from the joints' trigonometry and tip kinematics computed
-    /// already (`A::trig(q)`, `A::tip_kinematics_trig`): the tick computes those of two arms of one
-    /// chain together ([`Arm::tip_kinematics_x2`]).
+    /// [`ArmState::update_factors`] from the joints' trigonometry and tip kinematics computed
+    /// already (`A::trig(q)`, `A::tip_kinematics_trig`; the tick computes those of two arms of one
+    /// chain together, [`Arm::tip_kinematics_x2`]), the kinematics rewritten by `place` before
+    /// anything reads them: the moving-base layer takes them from the base frame to the world
+    /// there (`moving_base::BaseFrame::place`); `tip.twist` is then `J q̇` of the rewritten `J`.
     #[inline(always)]
     pub fn update_factors_from(
         &mut self,

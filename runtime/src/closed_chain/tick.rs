@@ -6,7 +6,7 @@
 //! `tick_with_state` / `control_id` on the full state to rounding (tested).
 
 use super::arm_set::{ArmAt, ArmSet, ArmVisitorMut};
-use super::arm_state::ArmState;
+use super::arm_state::{ArmState, TipState};
 use super::bounds::all_finite;
 use super::control::joint_torques;
 use super::flat::{Flat, segment};
@@ -15,7 +15,7 @@ use super::state::{ClosureErrors, assess};
 use super::status::{Config, Status};
 use super::tracking::{Gains, ObjectAt, ObjectReference, TrackingState, inputs_finite};
 use super::{ClosedChain, Pair};
-use crate::arm::Arm;
+use crate::arm::{Arm, TipKinematics, Trig};
 use nalgebra::{Matrix3, Vector3};
 
 /// What one tick computes from `(q, q̇)`.
@@ -63,14 +63,44 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> TickState<P, M, NA> {
     };
 }
 
-/// Every arm's tip kinematics and factorisation ([`ArmState::update_factors`]).
-struct UpdateFactors<'a> {
+/// Where the tick puts each arm's tip: nothing to do on a fixed base (`()`); on a moving one the
+/// base's pose and twist (`moving_base::BaseFrame`).
+pub(crate) trait Placement {
+    /// Rewrite an arm's tip kinematics into the world frame before anything reads them.
+    #[inline(always)]
+    fn place<const N: usize>(&self, _kin: &mut TipKinematics<N>, _qd: &[f64; N]) {}
+    /// Complete the tip's state after the factorisation (the base's share of the twist).
+    #[inline(always)]
+    fn finish<const M: usize>(&self, _tip: &mut TipState<M>) {}
+}
+
+impl Placement for () {}
+
+/// Every arm's tip kinematics (two arms of one chain in lanes), placed by `placement`, and its
+/// factorisation ([`ArmState::update_factors_from`]).
+struct UpdateFactors<'a, Pl> {
     q: &'a [f64],
     qd: &'a [f64],
     cfg: &'a Config,
+    placement: &'a Pl,
 }
 
-impl<const M: usize> ArmVisitorMut<M> for UpdateFactors<'_> {
+impl<Pl: Placement> UpdateFactors<'_, Pl> {
+    #[inline(always)]
+    fn factor<const N: usize, const M: usize, const K: usize>(
+        &self,
+        state: &mut ArmState<N, M, K>,
+        (q, qd): (&[f64; N], &[f64; N]),
+        trig: Trig<N>,
+        kin: TipKinematics<N>,
+    ) {
+        let placement = self.placement;
+        state.update_factors_from(q, qd, trig, kin, self.cfg, |k| placement.place(k, qd));
+        placement.finish(&mut state.tip);
+    }
+}
+
+impl<const M: usize, Pl: Placement> ArmVisitorMut<M> for UpdateFactors<'_, Pl> {
     #[inline(always)]
     fn arm<A: Arm<N>, const N: usize, const K: usize>(
         &mut self,
@@ -79,7 +109,9 @@ impl<const M: usize> ArmVisitorMut<M> for UpdateFactors<'_> {
     ) {
         let q = segment::<N>(self.q, at.joints);
         let qd = segment::<N>(self.qd, at.joints);
-        state.update_factors::<A>(&q, &qd, self.cfg);
+        let trig = A::trig(&q);
+        let kin = A::tip_kinematics_trig(&q, &trig, &qd);
+        self.factor(state, (&q, &qd), trig, kin);
     }
 
     /// Both arms' tip kinematics in lanes ([`Arm::tip_kinematics_x2`]), then each arm's factors.
@@ -93,8 +125,8 @@ impl<const M: usize> ArmVisitorMut<M> for UpdateFactors<'_> {
         let q = at.map(|at| segment::<N>(self.q, at.joints));
         let qd = at.map(|at| segment::<N>(self.qd, at.joints));
         let [(ta, ka), (tb, kb)] = A::tip_kinematics_x2::<B>([&q[0], &q[1]], [&qd[0], &qd[1]]);
-        a.update_factors_from(&q[0], &qd[0], ta, ka, self.cfg, |_| {});
-        b.update_factors_from(&q[1], &qd[1], tb, kb, self.cfg, |_| {});
+        self.factor(a, (&q[0], &qd[0]), ta, ka);
+        self.factor(b, (&q[1], &qd[1]), tb, kb);
     }
 }
 
@@ -130,30 +162,18 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
         cfg: &Config,
         ts: &mut TickState<P, M, NA>,
     ) {
-        let (qf, qdf) = (q.as_flat(), qd.as_flat());
-        Self::tick_state_with(
-            q,
-            qd,
-            cfg,
-            ts,
-            &mut UpdateFactors {
-                q: qf,
-                qd: qdf,
-                cfg,
-            },
-        );
+        Self::tick_state_with(q, qd, cfg, ts, &());
     }
 
-    /// [`Self::tick_state_in`] with the per-arm step `update` (which must run
-    /// [`ArmState::update_factors`] or [`ArmState::update_factors_with`] on every arm): the
-    /// moving-base layer places the tips on the moving base there.
+    /// [`Self::tick_state_in`] with every arm's tip placed by `placement`: the moving-base layer
+    /// places the tips on the moving base.
     #[inline(always)]
-    pub(crate) fn tick_state_with<U: ArmVisitorMut<M>>(
+    pub(crate) fn tick_state_with<Pl: Placement>(
         q: &P::Joints,
         qd: &P::Joints,
         cfg: &Config,
         ts: &mut TickState<P, M, NA>,
-        update: &mut U,
+        placement: &Pl,
     ) {
         let () = Self::CHECK;
         let (q, qd) = (q.as_flat(), qd.as_flat());
@@ -165,7 +185,15 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
             status |= Status::JOINT_LIMIT;
         }
         // The null-space rates last (see `ArmState::update_factors`).
-        P::for_each_arm_mut(&mut ts.arms, update);
+        P::for_each_arm_mut(
+            &mut ts.arms,
+            &mut UpdateFactors {
+                q,
+                qd,
+                cfg,
+                placement,
+            },
+        );
         let object = P::object_kinematics(&<P::Arms as ArmSet<M, NA>>::tips(&ts.arms));
         let closure = ClosureErrors::of::<M, NA>(&object, P::MODEL.planar);
         ts.status = assess::<P, M, NA>(status, &ts.arms, &closure, cfg);

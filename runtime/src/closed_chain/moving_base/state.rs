@@ -4,11 +4,10 @@
 
 use super::frames::{BaseFrame, BaseState};
 use super::{BaseKind, MovingChain, MovingPair};
-use crate::arm::Arm;
-use crate::closed_chain::arm_set::{ArmAt, ArmVisitorMut};
-use crate::closed_chain::arm_state::ArmState;
-use crate::closed_chain::flat::{Flat, segment};
+use crate::arm::TipKinematics;
+use crate::closed_chain::arm_state::TipState;
 use crate::closed_chain::status::{Config, Status};
+use crate::closed_chain::tick::Placement;
 use crate::closed_chain::{ClosedChain, State, TickState};
 use nalgebra::Vector3;
 
@@ -82,46 +81,16 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> core::fmt::Debug
     }
 }
 
-/// Every arm's factorisation with its tip placed on the base ([`BaseFrame::place`]), then the
-/// base's share of the tip twist, `X_i v_b`.
-struct PlaceOnBase<'a> {
-    q: &'a [f64],
-    qd: &'a [f64],
-    cfg: &'a Config,
-    frame: &'a BaseFrame,
-}
-
-impl<const M: usize> ArmVisitorMut<M> for PlaceOnBase<'_> {
+/// The tick places every arm's tip on the base ([`BaseFrame::place`]) and adds the base's share of
+/// the tip twist, `X_i v_b`.
+impl Placement for BaseFrame {
     #[inline(always)]
-    fn arm<A: Arm<N>, const N: usize, const K: usize>(
-        &mut self,
-        at: ArmAt,
-        state: &mut ArmState<N, M, K>,
-    ) {
-        let q = segment::<N>(self.q, at.joints);
-        let qd = segment::<N>(self.qd, at.joints);
-        let frame = self.frame;
-        state.update_factors_with::<A>(&q, &qd, self.cfg, |kin| frame.place(kin, &qd));
-        state.tip.twist += frame.twist_at::<M>(&state.tip.p);
+    fn place<const N: usize>(&self, kin: &mut TipKinematics<N>, qd: &[f64; N]) {
+        BaseFrame::place(self, kin, qd);
     }
-
-    /// Both arms' base-frame tip kinematics in lanes ([`Arm::tip_kinematics_x2`]), then each
-    /// placed and factorised as in [`Self::arm`].
     #[inline(always)]
-    fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
-        &mut self,
-        at: [ArmAt; 2],
-        a: &mut ArmState<N, M, K>,
-        b: &mut ArmState<N, M, K>,
-    ) {
-        let q = at.map(|at| segment::<N>(self.q, at.joints));
-        let qd = at.map(|at| segment::<N>(self.qd, at.joints));
-        let [(ta, ka), (tb, kb)] = A::tip_kinematics_x2::<B>([&q[0], &q[1]], [&qd[0], &qd[1]]);
-        let frame = self.frame;
-        for (state, q, qd, t, k) in [(a, &q[0], &qd[0], ta, ka), (b, &q[1], &qd[1], tb, kb)] {
-            state.update_factors_from(q, qd, t, k, self.cfg, |kin| frame.place(kin, qd));
-            state.tip.twist += frame.twist_at::<M>(&state.tip.p);
-        }
+    fn finish<const M: usize>(&self, tip: &mut TipState<M>) {
+        tip.twist += self.twist_at::<M>(&tip.p);
     }
 }
 
@@ -164,18 +133,7 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         let () = Self::CHECK;
         ts.base = Self::frame(base, kind);
         ts.kind = kind;
-        ClosedChain::<P, M, NA>::tick_state_with(
-            q,
-            qd,
-            cfg,
-            &mut ts.tick,
-            &mut PlaceOnBase {
-                q: q.as_flat(),
-                qd: qd.as_flat(),
-                cfg,
-                frame: &ts.base,
-            },
-        );
+        ClosedChain::<P, M, NA>::tick_state_with(q, qd, cfg, &mut ts.tick, &ts.base);
         if !base.is_finite() {
             ts.tick.status |= Status::NON_FINITE_INPUT | Status::FATAL;
         }
