@@ -137,8 +137,9 @@ impl<const M: usize> ArmVisitor<M> for SameRate<'_> {
             segment::<N>(self.qd, at.joints),
         );
         // `ArmState::new`'s steps on the tick's trigonometry: the tick computes the sines and
-        // cosines of arms that share a chain in lanes (`coopdyn_runtime::lanes::trig`, libm's to
-        // rounding), and everything after them bit for bit as the arm alone would.
+        // cosines in lanes (`coopdyn_runtime::lanes::trig`, libm's to rounding: two arms of one
+        // chain together, an arm alone two joints at a time), and everything after them bit for
+        // bit as the arm alone would.
         let mut a = ArmState::<N, M, K>::EMPTY;
         let kin = A::tip_kinematics_trig(&q, &ts.trig, &qd);
         a.update_factors_from(&q, &qd, ts.trig, kin, self.cfg, |_| {});

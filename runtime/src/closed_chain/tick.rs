@@ -109,7 +109,8 @@ impl<const M: usize, Pl: Placement> ArmVisitorMut<M> for UpdateFactors<'_, Pl> {
     ) {
         let q = segment::<N>(self.q, at.joints);
         let qd = segment::<N>(self.qd, at.joints);
-        let trig = A::trig(&q);
+        // The joints' sines and cosines in lanes, two at a time (libm's to rounding).
+        let trig = crate::lanes::joint_trig_one::<A, N>(&q);
         let kin = A::tip_kinematics_trig(&q, &trig, &qd);
         self.factor(state, (&q, &qd), trig, kin);
     }

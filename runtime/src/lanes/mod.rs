@@ -188,17 +188,37 @@ pub fn tip_kinematics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
     ]
 }
 
+/// One arm's joint trigonometry (`Arm::trig` of arm `A`) in lanes, two joints to a lane pair
+/// ([`trig::sincos_pairs`]; libm's values to rounding), 0 and 1 for the prismatic joints: the
+/// tick's for an arm it runs alone.
+#[inline(always)]
+pub fn joint_trig_one<A: Arm<N>, const N: usize>(q: &[f64; N]) -> Trig<N> {
+    let (mut sin, mut cos) = trig::sincos_pairs(q);
+    for k in 0..N {
+        if !revolute::<A, N>(k) {
+            (sin[k], cos[k]) = (0.0, 1.0);
+        }
+    }
+    Trig { sin, cos }
+}
+
 /// Two arms' joint trigonometry (`Arm::trig`, arms of chain `A`) in lanes: [`trig::sincos_each`]
 /// for the revolute joints (libm's values to rounding), 0 and 1 for the prismatic ones.
 #[inline(always)]
 fn joint_trig<A: Arm<N>, const N: usize>(q: &[Lanes<2>; N]) -> ([Lanes<2>; N], [Lanes<2>; N]) {
     let (mut sin, mut cos) = trig::sincos_each(q);
     for k in 0..N {
-        if !matches!(A::MODEL.joints.get(k), Some(j) if j.kind == JointKind::Revolute) {
+        if !revolute::<A, N>(k) {
             (sin[k], cos[k]) = (Lanes::splat(0.0), Lanes::splat(1.0));
         }
     }
     (sin, cos)
+}
+
+/// Joint `k` of arm `A` is revolute (prismatic joints have no trigonometry: sin 0, cos 1).
+#[inline(always)]
+fn revolute<A: Arm<N>, const N: usize>(k: usize) -> bool {
+    matches!(A::MODEL.joints.get(k), Some(j) if j.kind == JointKind::Revolute)
 }
 
 /// The two lanes of a `tip_kinematics_trig_x2` result as two `TipKinematics`, in one pass over

@@ -70,6 +70,29 @@ pub fn sincos_each<const L: usize, const N: usize>(
     (s, c)
 }
 
+/// `(sin x_k, cos x_k)` of every entry of one arm's `x`, two entries to a [`Lanes<2>`] (the last
+/// one alone when `N` is odd): what [`sincos_each`] gives two arms, for an arm the tick runs alone.
+/// The range is checked once for all entries; out of range, every entry takes libm's `sincos`.
+#[inline(always)]
+pub fn sincos_pairs<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut s, mut c) = ([0.0; N], [0.0; N]);
+    if !x.iter().fold(true, |ok, v| ok & (v.abs() <= LIMIT)) {
+        for k in 0..N {
+            (s[k], c[k]) = libm::sincos(x[k]);
+        }
+        return (s, c);
+    }
+    let mut k = 0;
+    while k < N {
+        let next = (k + 1).min(N - 1);
+        let (sk, ck) = reduced(Lanes([x[k], x[next]]));
+        [s[k], s[next]] = sk.0;
+        [c[k], c[next]] = ck.0;
+        k += 2;
+    }
+    (s, c)
+}
+
 /// Every lane within the reduction's range (`false` for NaN).
 #[inline(always)]
 fn in_range<const L: usize>(x: &Lanes<L>) -> bool {
@@ -175,6 +198,39 @@ mod tests {
                 assert_eq!(s[k].0.map(f64::to_bits), rs.0.map(f64::to_bits));
                 assert_eq!(c[k].0.map(f64::to_bits), rc.0.map(f64::to_bits));
             }
+        }
+    }
+
+    /// `sincos_pairs` is `sincos` entry by entry (odd and even lengths), libm's for all entries
+    /// when one is out of range.
+    #[test]
+    fn pairs_are_sincos_entry_by_entry() {
+        fn check<const N: usize>(x: [f64; N]) {
+            let (s, c) = sincos_pairs(&x);
+            let fast = x.iter().all(|v| v.abs() <= LIMIT);
+            for k in 0..N {
+                let (rs, rc) = if fast {
+                    let (s, c) = sincos(Lanes([x[k], x[k]]));
+                    (s.0[0], c.0[0])
+                } else {
+                    libm::sincos(x[k])
+                };
+                assert_eq!(
+                    (s[k].to_bits(), c[k].to_bits()),
+                    (rs.to_bits(), rc.to_bits())
+                );
+            }
+        }
+        let mut u = crate::test_uniform_source(9);
+        for round in 0..2000 {
+            let mut seven: [f64; 7] = core::array::from_fn(|_| u() * 9.0);
+            let six: [f64; 6] = core::array::from_fn(|_| u() * 9.0);
+            if round % 5 == 0 {
+                seven[round % 7] = [f64::NAN, 1e9, f64::NEG_INFINITY][round % 3];
+            }
+            check(seven);
+            check(six);
+            check([u()]);
         }
     }
 
