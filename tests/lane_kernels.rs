@@ -1,9 +1,12 @@
 //! The two-lane kernels the tick runs for arms that share a chain (`Arm::tip_kinematics_x2`,
 //! `Arm::inverse_dynamics_x2` on the chain's generated `_x2` kernels) against the scalar kernels
 //! of each arm, bit for bit on the same sines and cosines, on 1000 random states of every pair of
-//! arms the generated pair groups (finite, large and non-finite joint values among them); the
-//! lanes' sines and cosines against the scalar `Arm::trig` (libm) to one ulp of 1, the same
-//! non-finite values where those are; and the grouped visit
+//! arms the generated pair groups (finite, large and non-finite joint values among them); for arms
+//! of different chains that share their dynamics from the first joint on (`Arm::DYNAMICS`, the
+//! generated `dynamicsK` kernel), the lanes' inverse dynamics against each arm's scalar kernel to
+//! rounding (the same torques in a different order of operations); the lanes' sines and cosines
+//! against the scalar `Arm::trig` (libm) to one ulp of 1, the same non-finite values where those
+//! are; and the grouped visit
 //! (`Pair::for_each_arm`, `for_each_arm_mut`) reaches every arm exactly once, at its place, with
 //! the expected arms paired.
 //!
@@ -56,18 +59,31 @@ fn inputs<A: Arm<N>, const N: usize>(rng: &mut XorShift64, i: usize) -> [[f64; N
     [q, qd, qdd]
 }
 
-/// The lanes of arms `A` and `B` against their scalar kernels; panics on the first difference.
-fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) {
+/// `|x − y|` against the scale of `y` (NaN where exactly one is NaN).
+fn relative(x: f64, y: f64, scale: f64) -> f64 {
+    if x.is_nan() && y.is_nan() || x == y {
+        0.0
+    } else {
+        (x - y).abs() / scale
+    }
+}
+
+/// The lanes of arms `A` and `B` against their scalar kernels; panics on the first difference
+/// (beyond rounding for shared root dynamics). Returns the largest relative difference of the
+/// root dynamics' torques (0 for arms of one chain).
+fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) -> f64 {
+    let chain = lanes::same_chain::<A, B, N>();
     assert!(
-        lanes::same_chain::<A, B, N>(),
-        "{label}: the pair groups two arms of different chains"
+        chain || lanes::same_dynamics::<A, B, N>(),
+        "{label}: the pair groups two arms that share neither chain nor dynamics"
     );
     let mut rng = XorShift64::new(seed);
+    let mut worst = 0.0f64;
     for i in 0..STATES {
         let [qa, qda, qdda] = inputs::<A, N>(&mut rng, i);
         let [qb, qdb, qddb] = inputs::<B, N>(&mut rng, i + 1);
         let lane = A::tip_kinematics_x2::<B>([&qa, &qb], [&qda, &qdb]);
-        let one = lanes::tip_kinematics_one_by_one::<A, B, N>([&qa, &qb], [&qda, &qdb]);
+        let libm = [A::trig(&qa), B::trig(&qb)];
         // The scalar kernels on the lanes' trigonometry.
         let scalar_kin = [
             A::tip_kinematics_trig(&qa, &lane[0].0, &qda),
@@ -79,7 +95,7 @@ fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) {
                 tip_bits(&lane[l].0, &scalar_kin[l]),
                 "{label}: tip_kinematics_x2 lane {l} differs at state {i}"
             );
-            let (t, r) = (&lane[l].0, &one[l].0);
+            let (t, r) = (&lane[l].0, &libm[l]);
             for (x, y) in t.sin.iter().chain(&t.cos).zip(r.sin.iter().chain(&r.cos)) {
                 let close = (x - y).abs() <= f64::EPSILON || (x.is_nan() && y.is_nan());
                 assert!(
@@ -88,23 +104,37 @@ fn check_lanes<A: Arm<N>, B: Arm<N>, const N: usize>(label: &str, seed: u64) {
                 );
             }
         }
-        let (ta, tb) = (&one[0].0, &one[1].0);
+        let (ta, tb) = (&lane[0].0, &lane[1].0);
         let tau = A::inverse_dynamics_x2::<B>([&qa, &qb], [ta, tb], [&qda, &qdb], [&qdda, &qddb]);
         let scalar = [
             A::inverse_dynamics_trig(&qa, ta, &qda, &qdda),
             B::inverse_dynamics_trig(&qb, tb, &qdb, &qddb),
         ];
         for l in 0..2 {
-            let (x, y): (Vec<u64>, Vec<u64>) = (
-                tau[l].iter().map(|&v| bits(v)).collect(),
-                scalar[l].iter().map(|&v| bits(v)).collect(),
-            );
-            assert_eq!(
-                x, y,
-                "{label}: inverse_dynamics_x2 lane {l} differs at state {i}"
-            );
+            if chain {
+                let (x, y): (Vec<u64>, Vec<u64>) = (
+                    tau[l].iter().map(|&v| bits(v)).collect(),
+                    scalar[l].iter().map(|&v| bits(v)).collect(),
+                );
+                assert_eq!(
+                    x, y,
+                    "{label}: inverse_dynamics_x2 lane {l} differs at state {i}"
+                );
+                continue;
+            }
+            // The same torques to rounding: relative to the largest torque of the arm (≥ 1 N·m).
+            let scale = scalar[l].iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (x, y) in tau[l].iter().zip(&scalar[l]) {
+                let e = relative(*x, *y, scale);
+                assert!(
+                    e <= 1e-14,
+                    "{label}: inverse_dynamics_x2 lane {l}: {x} vs {y} at state {i}"
+                );
+                worst = worst.max(e);
+            }
         }
     }
+    worst
 }
 
 /// Records the grouped visit and checks every pair it makes.
@@ -124,7 +154,10 @@ impl Visits {
             at[0].index + 1,
             at[1].index + 1
         );
-        check_lanes::<A, B, N>(&label, 0x1a9e_0000 + at[0].index as u64);
+        let worst = check_lanes::<A, B, N>(&label, 0x1a9e_0000 + at[0].index as u64);
+        if worst > 0.0 {
+            println!("{label}: shared root dynamics within {worst:.1e} of the scalar torques");
+        }
     }
 }
 
@@ -203,11 +236,11 @@ macro_rules! pair {
     };
 }
 
-// The arms that share a chain module ("used by" in each pair's chain doc): each arm with the next
-// one of its chain not yet paired.
+// The arms that share a chain module ("used by" in each pair's chain doc), or (dual_panda) the
+// dynamics of a `dynamicsK` module: each arm with the next one of its group not yet paired.
 pair!("pair-ur5_pair", ur5_pair, [[0, 1]]);
 pair!("pair-planar_pair", planar_pair, [[0, 1]]);
-pair!("pair-dual_panda", dual_panda, []);
+pair!("pair-dual_panda", dual_panda, [[0, 1]]);
 pair!("pair-ur5_panda", ur5_panda, []);
 pair!("pair-tri_ur5", tri_ur5, [[0, 1]]);
 pair!("pair-quad_mixed", quad_mixed, [[0, 2], [1, 3]]);

@@ -83,6 +83,15 @@ pub trait Arm<const N: usize> {
     /// their mounts, so [`Arm::tip_kinematics_x2`] and [`Arm::inverse_dynamics_x2`] run them in
     /// the two lanes of one kernel ([`crate::lanes`]).
     const CHAIN: u64 = 0;
+    /// Identity of the inverse dynamics from the first joint on that this arm shares with arms of
+    /// other chains (generated arms alone in their chain on a fixed base, when another arm's
+    /// chain differs from theirs only in the first joint's origin on the base link: a hash of the
+    /// shared `dynamicsK` kernel's text; 0: none). Two arms with the same nonzero value run their
+    /// inverse dynamics in the two lanes of that kernel ([`Arm::inverse_dynamics_x2`]).
+    const DYNAMICS: u64 = 0;
+    /// The root acceleration those shared dynamics take for this arm: gravity's opposite in the
+    /// axes of the first joint's origin (m/s²).
+    const ROOT_ACCELERATION: [f64; 3] = [0.0; 3];
     /// Takes tip kinematics from the chain's base frame to this arm's world frame, in place: the
     /// mount step [`Arm::tip_kinematics_trig`] applies after the chain's kernel (the identity for
     /// an arm without a chain, `CHAIN = 0`).
@@ -104,7 +113,8 @@ pub trait Arm<const N: usize> {
     }
     /// [`Arm::inverse_dynamics_trig`] of this arm (entry 0 of every argument) and of arm `B`
     /// (entry 1): in the lanes of the chain's `inverse_dynamics_trig_x2` when `B` shares it, as
-    /// [`Arm::tip_kinematics_x2`].
+    /// [`Arm::tip_kinematics_x2`] (bit for bit), or of the shared `dynamicsK` kernel when `B` has
+    /// this arm's [`Arm::DYNAMICS`] (to rounding).
     fn inverse_dynamics_x2<B: Arm<N>>(
         q: [&[f64; N]; 2],
         t: [&Trig<N>; 2],

@@ -13,6 +13,7 @@ use super::chain::{ChainKernels, KERNELS, TRIG_NOTE, chain_kernels, chain_module
 use super::data::arm_model;
 use super::ident::{arm_module, chain_module, ident};
 use super::kernel::{Kernel, Shape, Signature, emit_with};
+use super::root_dynamics::{RootDynamics, dynamics_module, dynamics_module_code, root_dynamics};
 use crate::algo::mount as algo_mount;
 use crate::model::{Arm, Pair};
 use crate::sym::{Expr, M3, OpCount, Scope, V3, input};
@@ -29,18 +30,17 @@ pub struct ArmsCode {
     pub lane_pairs: Vec<(usize, usize)>,
 }
 
-/// Arms paired for the two-lane kernels: each arm, in order, with the next arm not yet paired
-/// that uses the same chain (`arm_chain[i]`: arm `i`'s chain; `lanes[c]`: chain `c` has them).
-fn lane_pairs(arm_chain: &[usize], lanes: &[bool]) -> Vec<(usize, usize)> {
-    let mut taken = vec![false; arm_chain.len()];
+/// Arms paired for the two-lane kernels: each arm, in order, with the next arm not yet paired in
+/// the same lane group (`group[i]`: arm `i`'s chain, or its root dynamics, when those have
+/// lanes; `None`: the arm runs alone).
+fn lane_pairs(group: &[Option<usize>]) -> Vec<(usize, usize)> {
+    let mut taken = vec![false; group.len()];
     let mut pairs = Vec::new();
-    for i in 0..arm_chain.len() {
-        if taken[i] || !lanes[arm_chain[i]] {
+    for i in 0..group.len() {
+        if taken[i] || group[i].is_none() {
             continue;
         }
-        if let Some(j) =
-            (i + 1..arm_chain.len()).find(|&j| !taken[j] && arm_chain[j] == arm_chain[i])
-        {
+        if let Some(j) = (i + 1..group.len()).find(|&j| !taken[j] && group[j] == group[i]) {
             taken[i] = true;
             taken[j] = true;
             pairs.push((i, j));
@@ -49,7 +49,8 @@ fn lane_pairs(arm_chain: &[usize], lanes: &[bool]) -> Vec<(usize, usize)> {
     pairs
 }
 
-/// Emits `chain1…` (distinct chains, in order of first use) and `arm1…` for every arm of `pair`.
+/// Emits `chain1…` (distinct chains, in order of first use), `dynamics1…` (the root dynamics of
+/// arms whose chains differ, shared by two or more of them) and `arm1…` for every arm of `pair`.
 pub fn arms_code(pair: &Pair) -> ArmsCode {
     // (kernels, arms using them), and the chain of each arm.
     let mut chains: Vec<(ChainKernels, Vec<usize>)> = Vec::new();
@@ -67,21 +68,62 @@ pub fn arms_code(pair: &Pair) -> ArmsCode {
             }
         }
     }
+    // Arms alone in their chain: their dynamics from the first joint on, shared where equal (on
+    // a fixed base: a moving base's tick runs the floating kernels instead).
+    let mut dynamics: Vec<(RootDynamics, Vec<usize>)> = Vec::new();
+    let mut arm_dynamics: Vec<Option<(usize, [f64; 3])>> = vec![None; pair.arms.len()];
+    for (i, arm) in pair.arms.iter().enumerate() {
+        if has_lanes(&chains[arm_chain[i]].1) || pair.base.is_some() {
+            continue;
+        }
+        let d = root_dynamics(arm, pair.gravity);
+        let root = d.root_acceleration;
+        let at = match dynamics.iter().position(|(e, _)| e.key == d.key) {
+            Some(e) => e,
+            None => {
+                dynamics.push((d, Vec::new()));
+                dynamics.len() - 1
+            }
+        };
+        dynamics[at].1.push(i);
+        arm_dynamics[i] = Some((at, root));
+    }
+    // Only dynamics that two or more arms share are emitted (numbered in that order).
+    let mut shared = Vec::new();
+    for (e, (_, users)) in dynamics.iter().enumerate() {
+        if has_lanes(users) {
+            shared.push(e);
+        }
+    }
     let mut module = TokenStream::new();
     for (c, (kernels, users)) in chains.iter().enumerate() {
         module.extend(chain_module_code(c, kernels, &pair.arms, users));
     }
+    for (k, &e) in shared.iter().enumerate() {
+        module.extend(dynamics_module_code(k, &dynamics[e].0, &dynamics[e].1));
+    }
+    let shared_dynamics = |i: usize| {
+        let (e, root) = arm_dynamics[i]?;
+        shared.iter().position(|&s| s == e).map(|k| (k, root))
+    };
     let mut ops = Vec::new();
+    let mut group = Vec::with_capacity(pair.arms.len());
     for (i, &c) in arm_chain.iter().enumerate() {
-        let code = arm_module_code(pair, i, c, &chains[c].0, has_lanes(&chains[c].1));
+        let lanes = has_lanes(&chains[c].1);
+        let dynamics = shared_dynamics(i);
+        let code = arm_module_code(pair, i, c, &chains[c].0, lanes, dynamics);
         module.extend(code.module);
         ops.extend(code.ops.into_iter().map(|(k, o)| (i, k, o)));
+        group.push(match (lanes, dynamics) {
+            (true, _) => Some(c),
+            (false, Some((k, _))) => Some(chains.len() + k),
+            (false, None) => None,
+        });
     }
-    let lanes: Vec<bool> = chains.iter().map(|(_, users)| has_lanes(users)).collect();
     ArmsCode {
         module,
         ops,
-        lane_pairs: lane_pairs(&arm_chain, &lanes),
+        lane_pairs: lane_pairs(&group),
     }
 }
 
@@ -238,6 +280,7 @@ fn arm_module_code(
     chain_index: usize,
     chain: &ChainKernels,
     lanes: bool,
+    dynamics: Option<(usize, [f64; 3])>,
 ) -> ArmCode {
     let arm: &Arm = &pair.arms[index];
     let n = arm.joints.len();
@@ -551,7 +594,13 @@ fn arm_module_code(
         .into_iter()
         .chain(on_base.into_iter().flat_map(|d| [String::new(), d]))
         .collect();
-    let impls = super::arm_impls::arm_impls(n, &cm, (has_pose, has_jac, has_motion), lanes);
+    let impls = super::arm_impls::arm_impls(
+        n,
+        &cm,
+        (has_pose, has_jac, has_motion),
+        lanes,
+        dynamics.map(|(k, root)| (dynamics_module(k), root)),
+    );
     let module = quote! {
         #(#[doc = #doc])*
         pub mod #module {

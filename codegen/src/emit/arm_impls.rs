@@ -8,12 +8,14 @@ use quote::quote;
 
 /// `impl Arm<N> for Kernels` and `impl ArmKernels for Kernels` of an arm with `n` joints whose
 /// chain module is `cm`; `(pose, jacobian, motion)` say which mount steps the arm has, `lanes`
-/// whether its chain has the two-lane kernels.
+/// whether its chain has the two-lane kernels, `dynamics` the root-dynamics module it shares with
+/// arms of other chains and its root acceleration (`emit::root_dynamics`).
 pub fn arm_impls(
     n: usize,
     cm: &Ident,
     (has_pose, has_jac, has_motion): (bool, bool, bool),
     lanes: bool,
+    dynamics: Option<(Ident, [f64; 3])>,
 ) -> TokenStream {
     let dof = Literal::usize_unsuffixed(n);
     let nn = Literal::usize_unsuffixed(n * n);
@@ -42,6 +44,17 @@ pub fn arm_impls(
             #[inline]
             fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
                 ::coopdyn_runtime::lanes::inverse_dynamics_x2::<Self, B, #dof>(q, t, qd, qdd, super::#cm::inverse_dynamics_trig_x2)
+            }
+        }
+    });
+    let dynamics_fns = dynamics.map(|(dm, root)| {
+        let root = root.map(super::body::literal);
+        quote! {
+            const DYNAMICS: u64 = super::#dm::DYNAMICS;
+            const ROOT_ACCELERATION: [f64; 3] = [#(#root),*];
+            #[inline]
+            fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
+                ::coopdyn_runtime::lanes::inverse_dynamics_root_x2::<Self, B, #dof>(q, t, qd, qdd, super::#dm::inverse_dynamics_root_trig_x2)
             }
         }
     });
@@ -109,6 +122,7 @@ pub fn arm_impls(
                 #mount_kin
             }
             #lane_fns
+            #dynamics_fns
         }
 
         impl ::coopdyn_runtime::kernels::ArmKernels for Kernels {

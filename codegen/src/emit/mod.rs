@@ -1,6 +1,7 @@
 //! Emission: one emitter per kernel family (`chain`: the base-frame kernels of each distinct
 //! chain; `arm`: each arm's world-frame kernels on top of them; `floating`: an arm's kernels on a
-//! moving base; `closed_chain`: the object;
+//! moving base; `root_dynamics`: the lane inverse dynamics that arms of different chains share;
+//! `closed_chain`: the object;
 //! `pair`), the straight-line bodies (`body`, `kernel`), model constants (`data`), naming
 //! (`ident`), the compile-time list of pairs (`pair_list`); `generate` formats the whole file.
 
@@ -16,6 +17,7 @@ pub mod ident;
 pub mod kernel;
 pub mod pair;
 pub mod pair_list;
+pub mod root_dynamics;
 
 use crate::model::Pair;
 use crate::sym::OpCount;

@@ -235,7 +235,7 @@ fn grouped_visits(pair: &Pair, lane_pairs: &[(usize, usize)]) -> TokenStream {
     let (shared, unique) = (visits(quote!(&)), visits(quote!(&mut)));
     let states = quote!(<<Self as ::coopdyn_runtime::closed_chain::Pair<#ml, #nal>>::Arms as ::coopdyn_runtime::closed_chain::ArmSet<#ml, #nal>>::States);
     quote! {
-        /// The arms with the same chain two at a time (its two-lane kernels), the others one at a time.
+        /// The arms that share a chain, or of two chains their dynamics (`dynamicsK`), two at a time (the two-lane kernels); the others one at a time.
         #[inline(always)]
         fn for_each_arm<V: ::coopdyn_runtime::closed_chain::ArmVisitor<#ml>>(states: &#states, v: &mut V) {
             #shared

@@ -115,7 +115,8 @@ impl<const M: usize, Pl: Placement> ArmVisitorMut<M> for UpdateFactors<'_, Pl> {
         self.factor(state, (&q, &qd), trig, kin);
     }
 
-    /// Both arms' tip kinematics in lanes ([`Arm::tip_kinematics_x2`]), then each arm's factors.
+    /// Both arms' tip kinematics in lanes ([`Arm::tip_kinematics_x2`]; arms of two chains: only
+    /// their trigonometry), then each arm's factors.
     #[inline(always)]
     fn arm_pair<A: Arm<N>, B: Arm<N>, const N: usize, const K: usize>(
         &mut self,
@@ -125,6 +126,16 @@ impl<const M: usize, Pl: Placement> ArmVisitorMut<M> for UpdateFactors<'_, Pl> {
     ) {
         let q = at.map(|at| segment::<N>(self.q, at.joints));
         let qd = at.map(|at| segment::<N>(self.qd, at.joints));
+        if !crate::lanes::same_chain::<A, B, N>() {
+            // Arms of different chains that share their dynamics: the trigonometry in lanes, the
+            // kinematics one by one, each straight into its state.
+            let [ta, tb] = crate::lanes::joint_trig_x2::<A, B, N>([&q[0], &q[1]]);
+            let ka = A::tip_kinematics_trig(&q[0], &ta, &qd[0]);
+            self.factor(a, (&q[0], &qd[0]), ta, ka);
+            let kb = B::tip_kinematics_trig(&q[1], &tb, &qd[1]);
+            self.factor(b, (&q[1], &qd[1]), tb, kb);
+            return;
+        }
         let [(ta, ka), (tb, kb)] = A::tip_kinematics_x2::<B>([&q[0], &q[1]], [&qd[0], &qd[1]]);
         self.factor(a, (&q[0], &qd[0]), ta, ka);
         self.factor(b, (&q[1], &qd[1]), tb, kb);

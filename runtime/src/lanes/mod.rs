@@ -7,9 +7,13 @@
 //!
 //! [`tip_kinematics_x2`] and [`inverse_dynamics_x2`] are what generated arms call from
 //! [`Arm::tip_kinematics_x2`] and [`Arm::inverse_dynamics_x2`]: gather two arms' inputs into lanes,
-//! run the chain's `_x2` kernel, scatter the lanes back (and apply each arm's mount). The joints'
-//! sines and cosines come from [`trig::sincos`], branch-free in lanes as well (libm's values to
-//! rounding: the one step that is not bit for bit the scalar path).
+//! run the chain's `_x2` kernel, scatter the lanes back (and apply each arm's mount). Arms of two
+//! chains that differ only in the first joint's origin on the base link (dual_panda's Pandas on the
+//! torso) share their inverse dynamics from that joint on ([`inverse_dynamics_root_x2`], the
+//! generated `dynamicsK` kernel with each arm's [`Arm::ROOT_ACCELERATION`]: the chain's torques to
+//! rounding). The joints' sines and cosines come from [`trig::sincos`], branch-free in lanes as
+//! well, for every arm of the tick (libm's values to rounding: with the root dynamics, the only
+//! steps that are not bit for bit the scalar path).
 
 use crate::arm::{Arm, TipKinematics, Trig};
 use crate::model::JointKind;
@@ -149,14 +153,15 @@ pub const fn same_chain<A: Arm<N>, B: Arm<N>, const N: usize>() -> bool {
     A::CHAIN != 0 && A::CHAIN == B::CHAIN
 }
 
-/// [`Arm::trig`] and [`Arm::tip_kinematics_trig`] of arm `A` at `(q[0], q̇[0])` and arm `B` at
-/// `(q[1], q̇[1])`, one after the other (what [`Arm::tip_kinematics_x2`] does by default).
+/// The joints' trigonometry of arm `A` at `q[0]` and arm `B` at `q[1]` together in lanes
+/// ([`trig::sincos_each`], libm's to rounding), then [`Arm::tip_kinematics_trig`] of each, one
+/// after the other (what [`Arm::tip_kinematics_x2`] does for arms of different chains).
 #[inline(always)]
 pub fn tip_kinematics_one_by_one<A: Arm<N>, B: Arm<N>, const N: usize>(
     q: [&[f64; N]; 2],
     qd: [&[f64; N]; 2],
 ) -> [(Trig<N>, TipKinematics<N>); 2] {
-    let (ta, tb) = (A::trig(q[0]), B::trig(q[1]));
+    let [ta, tb] = joint_trig_x2::<A, B, N>(q);
     let ka = A::tip_kinematics_trig(q[0], &ta, qd[0]);
     let kb = B::tip_kinematics_trig(q[1], &tb, qd[1]);
     [(ta, ka), (tb, kb)]
@@ -176,7 +181,7 @@ pub fn tip_kinematics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
         return tip_kinematics_one_by_one::<A, B, N>(q, qd);
     }
     let q_lanes = Lanes::gather(q);
-    let (sin, cos) = joint_trig::<A, N>(&q_lanes);
+    let (sin, cos) = joint_trig::<A, B, N>(&q_lanes);
     let (p, rot, jacobian, jdqd) = kernel(&q_lanes, &sin, &cos, &Lanes::gather(qd));
     let [mut ka, mut kb] = split_tip_kinematics(&p, &rot, &jacobian, &jdqd);
     A::mount_tip_kinematics(&mut ka);
@@ -202,14 +207,30 @@ pub fn joint_trig_one<A: Arm<N>, const N: usize>(q: &[f64; N]) -> Trig<N> {
     Trig { sin, cos }
 }
 
-/// Two arms' joint trigonometry (`Arm::trig`, arms of chain `A`) in lanes: [`trig::sincos_each`]
-/// for the revolute joints (libm's values to rounding), 0 and 1 for the prismatic ones.
+/// The joints' trigonometry of arm `A` at `q[0]` and of arm `B` at `q[1]`, computed together in
+/// lanes (libm's to rounding; any two arms of one size).
 #[inline(always)]
-fn joint_trig<A: Arm<N>, const N: usize>(q: &[Lanes<2>; N]) -> ([Lanes<2>; N], [Lanes<2>; N]) {
+pub fn joint_trig_x2<A: Arm<N>, B: Arm<N>, const N: usize>(q: [&[f64; N]; 2]) -> [Trig<N>; 2] {
+    let (sin, cos) = joint_trig::<A, B, N>(&Lanes::gather(q));
+    let ([sa, sb], [ca, cb]) = (split(&sin), split(&cos));
+    [Trig { sin: sa, cos: ca }, Trig { sin: sb, cos: cb }]
+}
+
+/// Two arms' joint trigonometry (`Arm::trig` of arm `A` in lane 0, of `B` in lane 1) in lanes:
+/// [`trig::sincos_each`] (libm's values to rounding), 0 and 1 for the prismatic joints.
+#[inline(always)]
+fn joint_trig<A: Arm<N>, B: Arm<N>, const N: usize>(
+    q: &[Lanes<2>; N],
+) -> ([Lanes<2>; N], [Lanes<2>; N]) {
     let (mut sin, mut cos) = trig::sincos_each(q);
     for k in 0..N {
-        if !revolute::<A, N>(k) {
-            (sin[k], cos[k]) = (Lanes::splat(0.0), Lanes::splat(1.0));
+        for (l, revolute) in [revolute::<A, N>(k), revolute::<B, N>(k)]
+            .into_iter()
+            .enumerate()
+        {
+            if !revolute {
+                (sin[k].0[l], cos[k].0[l]) = (0.0, 1.0);
+            }
         }
     }
     (sin, cos)
@@ -296,6 +317,49 @@ pub fn inverse_dynamics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
         &Lanes::gather([&t[0].cos, &t[1].cos]),
         &Lanes::gather(qd),
         &Lanes::gather(qdd),
+    );
+    split(&tau)
+}
+
+/// The two-lane kernel of root dynamics shared by arms of different chains (a generated
+/// `dynamicsK::inverse_dynamics_root_trig_x2`): `(q, sin q, cos q, q̇, q̈, root acceleration)`.
+pub type InverseDynamicsRootKernelX2<const N: usize> = fn(
+    &[Lanes<2>; N],
+    &[Lanes<2>; N],
+    &[Lanes<2>; N],
+    &[Lanes<2>; N],
+    &[Lanes<2>; N],
+    &[Lanes<2>; 3],
+) -> [Lanes<2>; N];
+
+/// Arms `A` and `B` share their inverse dynamics from the first joint on (the same nonzero
+/// [`Arm::DYNAMICS`]).
+#[inline(always)]
+pub const fn same_dynamics<A: Arm<N>, B: Arm<N>, const N: usize>() -> bool {
+    A::DYNAMICS != 0 && A::DYNAMICS == B::DYNAMICS
+}
+
+/// [`inverse_dynamics_one_by_one`] to rounding, with the shared root-dynamics kernel `kernel` in
+/// lanes when `A` and `B` share it ([`same_dynamics`]), each lane at its arm's
+/// [`Arm::ROOT_ACCELERATION`].
+#[inline(always)]
+pub fn inverse_dynamics_root_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
+    q: [&[f64; N]; 2],
+    t: [&Trig<N>; 2],
+    qd: [&[f64; N]; 2],
+    qdd: [&[f64; N]; 2],
+    kernel: InverseDynamicsRootKernelX2<N>,
+) -> [[f64; N]; 2] {
+    if !same_dynamics::<A, B, N>() {
+        return inverse_dynamics_one_by_one::<A, B, N>(q, t, qd, qdd);
+    }
+    let tau = kernel(
+        &Lanes::gather(q),
+        &Lanes::gather([&t[0].sin, &t[1].sin]),
+        &Lanes::gather([&t[0].cos, &t[1].cos]),
+        &Lanes::gather(qd),
+        &Lanes::gather(qdd),
+        &Lanes::gather([&A::ROOT_ACCELERATION, &B::ROOT_ACCELERATION]),
     );
     split(&tau)
 }
