@@ -13,7 +13,7 @@ use super::chain::{ChainKernels, KERNELS, TRIG_NOTE, chain_kernels, chain_module
 use super::data::arm_model;
 use super::ident::{arm_module, chain_module, ident};
 use super::kernel::{Kernel, Shape, Signature, emit_with};
-use super::root_dynamics::{RootDynamics, dynamics_module, dynamics_module_code, root_dynamics};
+use super::root_dynamics::{dynamics_module, shared_root_dynamics};
 use crate::algo::mount as algo_mount;
 use crate::model::{Arm, Pair};
 use crate::sym::{Expr, M3, OpCount, Scope, V3, input};
@@ -68,49 +68,21 @@ pub fn arms_code(pair: &Pair) -> ArmsCode {
             }
         }
     }
-    // Arms alone in their chain: their dynamics from the first joint on, shared where equal (on
-    // a fixed base: a moving base's tick runs the floating kernels instead).
-    let mut dynamics: Vec<(RootDynamics, Vec<usize>)> = Vec::new();
-    let mut arm_dynamics: Vec<Option<(usize, [f64; 3])>> = vec![None; pair.arms.len()];
-    for (i, arm) in pair.arms.iter().enumerate() {
-        if has_lanes(&chains[arm_chain[i]].1) || pair.base.is_some() {
-            continue;
-        }
-        let d = root_dynamics(arm, pair.gravity);
-        let root = d.root_acceleration;
-        let at = match dynamics.iter().position(|(e, _)| e.key == d.key) {
-            Some(e) => e,
-            None => {
-                dynamics.push((d, Vec::new()));
-                dynamics.len() - 1
-            }
-        };
-        dynamics[at].1.push(i);
-        arm_dynamics[i] = Some((at, root));
-    }
-    // Only dynamics that two or more arms share are emitted (numbered in that order).
-    let mut shared = Vec::new();
-    for (e, (_, users)) in dynamics.iter().enumerate() {
-        if has_lanes(users) {
-            shared.push(e);
-        }
-    }
     let mut module = TokenStream::new();
     for (c, (kernels, users)) in chains.iter().enumerate() {
         module.extend(chain_module_code(c, kernels, &pair.arms, users));
     }
-    for (k, &e) in shared.iter().enumerate() {
-        module.extend(dynamics_module_code(k, &dynamics[e].0, &dynamics[e].1));
-    }
-    let shared_dynamics = |i: usize| {
-        let (e, root) = arm_dynamics[i]?;
-        shared.iter().position(|&s| s == e).map(|k| (k, root))
-    };
+    let alone: Vec<bool> = arm_chain
+        .iter()
+        .map(|&c| !has_lanes(&chains[c].1))
+        .collect();
+    let (dynamics_modules, arm_dynamics) = shared_root_dynamics(pair, &alone);
+    module.extend(dynamics_modules);
     let mut ops = Vec::new();
     let mut group = Vec::with_capacity(pair.arms.len());
     for (i, &c) in arm_chain.iter().enumerate() {
         let lanes = has_lanes(&chains[c].1);
-        let dynamics = shared_dynamics(i);
+        let dynamics = arm_dynamics[i];
         let code = arm_module_code(pair, i, c, &chains[c].0, lanes, dynamics);
         module.extend(code.module);
         ops.extend(code.ops.into_iter().map(|(k, o)| (i, k, o)));

@@ -12,7 +12,7 @@
 
 use super::kernel::{Kernel, Shape, Signature, emit_with};
 use crate::algo::{JointVars, SLOT_COS, SLOT_Q, SLOT_QD, SLOT_QDD, SLOT_SIN, kinematics, rnea};
-use crate::model::{Arm, Pose};
+use crate::model::{Arm, Pair, Pose};
 use crate::sym::{Scope, V3, input};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
@@ -21,7 +21,7 @@ use quote::quote;
 const SLOT_ROOT: u16 = 5;
 
 /// One arm's root dynamics: the lane kernel and the arm's root acceleration.
-pub struct RootDynamics {
+struct RootDynamics {
     /// The kernel's text without its documentation: arms with the same key share it.
     pub key: String,
     /// The kernel, documented.
@@ -37,7 +37,7 @@ pub fn dynamics_module(i: usize) -> Ident {
 }
 
 /// The root dynamics of `arm` (at least one joint) under `gravity` (world frame).
-pub fn root_dynamics(arm: &Arm, gravity: [f64; 3]) -> RootDynamics {
+fn root_dynamics(arm: &Arm, gravity: [f64; 3]) -> RootDynamics {
     let n = arm.joints.len();
     let g_base = rnea::gravity_in_base(gravity, &arm.base_pose);
     let r0 = arm.joints[0].origin.rot;
@@ -88,9 +88,53 @@ pub fn root_dynamics(arm: &Arm, gravity: [f64; 3]) -> RootDynamics {
     }
 }
 
+/// The root dynamics of `pair`'s arms that are alone in their chain (`alone[i]`), on a fixed base
+/// (a moving base's tick runs the floating kernels instead): the `dynamicsK` modules of those two
+/// or more arms share (numbered in order of first use), and per arm the module it uses with its
+/// root acceleration (`None`: it shares none).
+pub fn shared_root_dynamics(
+    pair: &Pair,
+    alone: &[bool],
+) -> (TokenStream, Vec<Option<(usize, [f64; 3])>>) {
+    let mut dynamics: Vec<(RootDynamics, Vec<usize>)> = Vec::new();
+    let mut arm_dynamics = vec![None; pair.arms.len()];
+    for (i, arm) in pair.arms.iter().enumerate() {
+        if !alone.get(i).copied().unwrap_or(false) || pair.base.is_some() {
+            continue;
+        }
+        let d = root_dynamics(arm, pair.gravity);
+        let root = d.root_acceleration;
+        let at = match dynamics.iter().position(|(e, _)| e.key == d.key) {
+            Some(e) => e,
+            None => {
+                dynamics.push((d, Vec::new()));
+                dynamics.len() - 1
+            }
+        };
+        dynamics[at].1.push(i);
+        arm_dynamics[i] = Some((at, root));
+    }
+    // Only dynamics that two or more arms share are emitted, numbered in that order.
+    let shared: Vec<usize> = (0..dynamics.len())
+        .filter(|&e| super::chain::has_lanes(&dynamics[e].1))
+        .collect();
+    let mut modules = TokenStream::new();
+    for (k, &e) in shared.iter().enumerate() {
+        modules.extend(dynamics_module_code(k, &dynamics[e].0, &dynamics[e].1));
+    }
+    let per_arm = arm_dynamics
+        .into_iter()
+        .map(|d| {
+            let (e, root) = d?;
+            shared.iter().position(|&s| s == e).map(|k| (k, root))
+        })
+        .collect();
+    (modules, per_arm)
+}
+
 /// `pub mod dynamicsK { .. }` for distinct root dynamics `index`, used by the arms `users`
 /// (0-based).
-pub fn dynamics_module_code(index: usize, dynamics: &RootDynamics, users: &[usize]) -> TokenStream {
+fn dynamics_module_code(index: usize, dynamics: &RootDynamics, users: &[usize]) -> TokenStream {
     let who: Vec<String> = users.iter().map(|i| format!("arm {}", i + 1)).collect();
     let doc = format!(
         " Dynamics {}: the inverse dynamics from the first joint on that {} share (their chains differ only in the first joint's origin on the base link), two arms in lanes.",
