@@ -35,27 +35,32 @@ pub fn arm_impls(
     if identity {
         mount_kin.extend(quote!(let _ = kin;));
     }
+    // `Arm::inverse_dynamics_x2` forwarding to `call` (the chain's lanes or shared root dynamics).
+    let id_x2 = |call: TokenStream| {
+        quote! {
+            #[inline]
+            fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
+                #call
+            }
+        }
+    };
     let lane_fns = lanes.then(|| {
+        let id = id_x2(quote!(::coopdyn_runtime::lanes::inverse_dynamics_x2::<Self, B, #dof>(q, t, qd, qdd, super::#cm::inverse_dynamics_trig_x2)));
         quote! {
             #[inline]
             fn tip_kinematics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], qd: [&[f64; #dof]; 2]) -> [(::coopdyn_runtime::arm::Trig<#dof>, ::coopdyn_runtime::arm::TipKinematics<#dof>); 2] {
                 ::coopdyn_runtime::lanes::tip_kinematics_x2::<Self, B, #dof>(q, qd, super::#cm::tip_kinematics_trig_x2)
             }
-            #[inline]
-            fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
-                ::coopdyn_runtime::lanes::inverse_dynamics_x2::<Self, B, #dof>(q, t, qd, qdd, super::#cm::inverse_dynamics_trig_x2)
-            }
+            #id
         }
     });
     let dynamics_fns = dynamics.map(|(dm, root)| {
         let root = root.map(super::body::literal);
+        let id = id_x2(quote!(::coopdyn_runtime::lanes::inverse_dynamics_root_x2::<Self, B, #dof>(q, t, qd, qdd, super::#dm::inverse_dynamics_root_trig_x2)));
         quote! {
             const DYNAMICS: u64 = super::#dm::DYNAMICS;
             const ROOT_ACCELERATION: [f64; 3] = [#(#root),*];
-            #[inline]
-            fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
-                ::coopdyn_runtime::lanes::inverse_dynamics_root_x2::<Self, B, #dof>(q, t, qd, qdd, super::#dm::inverse_dynamics_root_trig_x2)
-            }
+            #id
         }
     });
     quote! {

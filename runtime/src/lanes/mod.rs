@@ -311,14 +311,25 @@ pub fn inverse_dynamics_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
     if !same_chain::<A, B, N>() {
         return inverse_dynamics_one_by_one::<A, B, N>(q, t, qd, qdd);
     }
-    let tau = kernel(
-        &Lanes::gather(q),
-        &Lanes::gather([&t[0].sin, &t[1].sin]),
-        &Lanes::gather([&t[0].cos, &t[1].cos]),
-        &Lanes::gather(qd),
-        &Lanes::gather(qdd),
-    );
-    split(&tau)
+    let [q, sin, cos, qd, qdd] = joint_space_lanes(q, t, qd, qdd);
+    split(&kernel(&q, &sin, &cos, &qd, &qdd))
+}
+
+/// Two arms' inverse-dynamics inputs `(q, sin q, cos q, q̇, q̈)` in lanes.
+#[inline(always)]
+fn joint_space_lanes<const N: usize>(
+    q: [&[f64; N]; 2],
+    t: [&Trig<N>; 2],
+    qd: [&[f64; N]; 2],
+    qdd: [&[f64; N]; 2],
+) -> [[Lanes<2>; N]; 5] {
+    [
+        Lanes::gather(q),
+        Lanes::gather([&t[0].sin, &t[1].sin]),
+        Lanes::gather([&t[0].cos, &t[1].cos]),
+        Lanes::gather(qd),
+        Lanes::gather(qdd),
+    ]
 }
 
 /// The two-lane kernel of root dynamics shared by arms of different chains (a generated
@@ -353,15 +364,9 @@ pub fn inverse_dynamics_root_x2<A: Arm<N>, B: Arm<N>, const N: usize>(
     if !same_dynamics::<A, B, N>() {
         return inverse_dynamics_one_by_one::<A, B, N>(q, t, qd, qdd);
     }
-    let tau = kernel(
-        &Lanes::gather(q),
-        &Lanes::gather([&t[0].sin, &t[1].sin]),
-        &Lanes::gather([&t[0].cos, &t[1].cos]),
-        &Lanes::gather(qd),
-        &Lanes::gather(qdd),
-        &Lanes::gather([&A::ROOT_ACCELERATION, &B::ROOT_ACCELERATION]),
-    );
-    split(&tau)
+    let [q, sin, cos, qd, qdd] = joint_space_lanes(q, t, qd, qdd);
+    let root = Lanes::gather([&A::ROOT_ACCELERATION, &B::ROOT_ACCELERATION]);
+    split(&kernel(&q, &sin, &cos, &qd, &qdd, &root))
 }
 
 #[cfg(test)]
