@@ -2,7 +2,7 @@
 //! tick's status checked every step. `cargo run --release --example firmware_loop`.
 //! (Here the "robot" is the pair's own closed-chain forward dynamics, integrated by Euler steps.)
 
-use coopdyn_generated::ur5_pair::{ClosedChain, MODEL};
+use coopdyn_generated::ur5_pair::{ClosedChain, MODEL, TickState};
 use coopdyn_runtime::closed_chain::{Config, Gains, ObjectReference, Status, TrackingState};
 use nalgebra::SVector;
 
@@ -17,6 +17,8 @@ fn main() {
         eps_integral_limit: 0.0,
     };
     let mut tracking = TrackingState::default();
+    // The tick's state, kept from tick to tick (`track_tick_in` overwrites all of it).
+    let mut tick_state = TickState::EMPTY;
     // Preallocated state: joint positions and velocities of both arms, the torque output.
     let Some(home) = MODEL.home else {
         eprintln!("the pair has no `home` in its pair.toml");
@@ -49,7 +51,7 @@ fn main() {
         } else {
             0.0
         };
-        let status: Status = ClosedChain::track_tick(
+        let status: Status = ClosedChain::track_tick_in(
             &q,
             &qd,
             &reference,
@@ -60,6 +62,7 @@ fn main() {
             &mut tracking,
             &cfg,
             &mut tau,
+            &mut tick_state,
         );
         if status.is_fatal() {
             eprintln!(

@@ -26,39 +26,19 @@
 mod support;
 
 use coopdyn_runtime::closed_chain::moving_base::{
-    BaseKind, BaseState, GeneralizedMatrices, MovingChain, MovingPair,
+    BaseKind, GeneralizedMatrices, MovingChain, MovingPair,
 };
 use coopdyn_runtime::closed_chain::{ClosedChain, Config, Flat};
 use coopdyn_tools::checks::ChainChecks;
 use coopdyn_tools::reference::{SampleOptions, XorShift64};
-use nalgebra::{Matrix3, Rotation3, SVector};
-use support::rel_err;
+use nalgebra::SVector;
+use support::{random_base, rel_err};
 
 const KINDS: [BaseKind; 3] = [
     BaseKind::Fixed,
     BaseKind::FreeFloating,
     BaseKind::FreeFlying,
 ];
-
-/// A random base pose and twist (planar pairs: in the plane).
-fn random_base<const M: usize>(rng: &mut XorShift64, planar: bool) -> BaseState<M> {
-    let mut u = |s: f64| rng.uniform(-s, s);
-    let rot: Matrix3<f64> = if planar {
-        *Rotation3::from_euler_angles(0.0, 0.0, u(3.0)).matrix()
-    } else {
-        *Rotation3::from_euler_angles(u(3.0), u(1.5), u(3.0)).matrix()
-    };
-    let p = if planar {
-        [u(2.0), u(2.0), 0.0]
-    } else {
-        [u(2.0), u(2.0), u(2.0)]
-    };
-    BaseState {
-        p,
-        rot: core::array::from_fn(|i| core::array::from_fn(|j| rot[(i, j)])),
-        twist: SVector::from_fn(|_, _| u(0.5)),
-    }
-}
 
 struct Worst {
     paper: f64,

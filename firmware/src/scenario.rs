@@ -5,11 +5,11 @@
 //!
 //! It is `examples/firmware_loop.rs` without `std`: the UR5 pair holds the object at `home`,
 //! squeezes it with 10 N and lifts it by 5 cm over the first second (cosine profile), each period
-//! one full `track_tick` with its status checked, then the "robot" — the pair's own closed-chain
+//! one full `track_tick_in` (the tick's state kept in the scenario) with its status checked, then the "robot" — the pair's own closed-chain
 //! forward dynamics — integrated by an Euler step. Trigonometry through `libm` (as in the kernels)
 //! and no `powi`, so no platform math library is involved on either side.
 
-use coopdyn_generated::ur5_pair::{ClosedChain, MODEL};
+use coopdyn_generated::ur5_pair::{ClosedChain, MODEL, TickState};
 use coopdyn_runtime::closed_chain::{Config, Gains, ObjectReference, Status, TrackingState};
 use core::f64::consts::PI;
 use nalgebra::SVector;
@@ -63,6 +63,8 @@ pub struct Scenario {
     qd: [f64; JOINTS],
     /// The torques of the last tick.
     pub tau: [f64; JOINTS],
+    /// The tick's state, kept from period to period (`track_tick_in` overwrites all of it).
+    tick: TickState,
 }
 
 impl Scenario {
@@ -97,6 +99,7 @@ impl Scenario {
             q,
             qd,
             tau: [0.0; JOINTS],
+            tick: TickState::EMPTY,
         })
     }
 
@@ -118,7 +121,7 @@ impl Scenario {
         } else {
             0.0
         };
-        let status = ClosedChain::track_tick(
+        let status = ClosedChain::track_tick_in(
             &self.q,
             &self.qd,
             &self.reference,
@@ -129,6 +132,7 @@ impl Scenario {
             &mut self.tracking,
             &self.cfg,
             &mut self.tau,
+            &mut self.tick,
         );
         if status.is_fatal() {
             return Err(Stop::Tick { step, status });

@@ -270,17 +270,17 @@ pub fn run(opts: &Options, pinocchio: &[String], sitting: &Sitting) -> Result<()
         ))?;
         if base.is_none() {
             print_line(&format!(
-                "| **full tick (track_tick)** | – | **{tt:.1}** | | |"
+                "| **full tick (track_tick_in)** | – | **{tt:.1}** | | |"
             ))?;
         }
         if base.is_some() {
             print_line(&format!(
-                "| **full tick (track_tick)** vs inverse-dynamics form | – | **{tt:.1}** | {} | {} |",
+                "| **full tick (track_tick_in)** vs inverse-dynamics form | – | **{tt:.1}** | {} | {} |",
                 cell(id),
                 ratio(tt, id, Some(5.0))
             ))?;
             print_line(&format!(
-                "| **full tick (track_tick)** vs paper form | – | **{tt:.1}** | {} | {} |",
+                "| **full tick (track_tick_in)** vs paper form | – | **{tt:.1}** | {} | {} |",
                 cell(paper),
                 ratio(tt, paper, Some(9.0))
             ))?;
@@ -309,7 +309,7 @@ pub fn run(opts: &Options, pinocchio: &[String], sitting: &Sitting) -> Result<()
             for kind in BASE_KINDS {
                 let t = moving.get(kind.name()).copied().unwrap_or(f64::NAN);
                 print_line(&format!(
-                    "| **moving-base tick (MovingChain::track_tick), {} base** | – | **{t:.1}** | | |",
+                    "| **moving-base tick (MovingChain::track_tick_in), {} base** | – | **{t:.1}** | | |",
                     kind.name()
                 ))?;
                 moving_rows.push((name, kind, t, cc.dofs()));

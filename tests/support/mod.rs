@@ -98,3 +98,26 @@ pub fn pair_joints(
 ) -> Vec<&'static coopdyn_runtime::model::JointModel> {
     model.arms.iter().flat_map(|a| a.joints.iter()).collect()
 }
+
+/// A random base pose and twist (planar pairs: in the plane).
+pub fn random_base<const M: usize>(
+    rng: &mut XorShift64,
+    planar: bool,
+) -> coopdyn_runtime::closed_chain::moving_base::BaseState<M> {
+    let mut u = |s: f64| rng.uniform(-s, s);
+    let rot: nalgebra::Matrix3<f64> = if planar {
+        *nalgebra::Rotation3::from_euler_angles(0.0, 0.0, u(3.0)).matrix()
+    } else {
+        *nalgebra::Rotation3::from_euler_angles(u(3.0), u(1.5), u(3.0)).matrix()
+    };
+    let p = if planar {
+        [u(2.0), u(2.0), 0.0]
+    } else {
+        [u(2.0), u(2.0), u(2.0)]
+    };
+    coopdyn_runtime::closed_chain::moving_base::BaseState {
+        p,
+        rot: core::array::from_fn(|i| core::array::from_fn(|j| rot[(i, j)])),
+        twist: nalgebra::SVector::from_fn(|_, _| u(0.5)),
+    }
+}

@@ -238,9 +238,25 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
         tau: &mut P::Joints,
     ) -> Status {
         let mut ts = TickState::EMPTY;
-        Self::tick_state_in(q, qd, cfg, &mut ts);
+        Self::tick_in(q, qd, tau_p, tau_f, cfg, tau, &mut ts)
+    }
+
+    /// [`Self::tick`] with the tick's state in `ts`, the caller's memory kept from tick to tick
+    /// (as Pinocchio's `Data`): every field is overwritten, so nothing of the previous tick is
+    /// read, and the tick does not first fill kilobytes of placeholders. Afterwards `ts` holds
+    /// this tick's state (arms, object, closure, status).
+    pub fn tick_in(
+        q: &P::Joints,
+        qd: &P::Joints,
+        tau_p: &P::Nu,
+        tau_f: &P::Eps,
+        cfg: &Config,
+        tau: &mut P::Joints,
+        ts: &mut TickState<P, M, NA>,
+    ) -> Status {
+        Self::tick_state_in(q, qd, cfg, ts);
         let status = ts.status | Self::command_status(tau_p, tau_f);
-        Self::output(status, cfg, tau, || Self::control_tick(&ts, tau_p, tau_f))
+        Self::output(status, cfg, tau, || Self::control_tick(ts, tau_p, tau_f))
     }
 
     /// Firmware-loop tick with tracking: [`Self::tick_state`], the tracking law of
@@ -260,7 +276,38 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
         tau: &mut P::Joints,
     ) -> Status {
         let mut ts = TickState::EMPTY;
-        Self::tick_state_in(q, qd, cfg, &mut ts);
+        Self::track_tick_in(
+            q,
+            qd,
+            reference,
+            eps_desired,
+            eps_measured,
+            gains,
+            dt,
+            tracking,
+            cfg,
+            tau,
+            &mut ts,
+        )
+    }
+
+    /// [`Self::track_tick`] with the tick's state in `ts`, kept by the caller from tick to tick
+    /// (see [`Self::tick_in`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn track_tick_in(
+        q: &P::Joints,
+        qd: &P::Joints,
+        reference: &ObjectReference<M>,
+        eps_desired: &P::Eps,
+        eps_measured: Option<&P::Eps>,
+        gains: &Gains<M>,
+        dt: f64,
+        tracking: &mut TrackingState<P::Eps>,
+        cfg: &Config,
+        tau: &mut P::Joints,
+        ts: &mut TickState<P, M, NA>,
+    ) -> Status {
+        Self::tick_state_in(q, qd, cfg, ts);
         if ts.status.is_fatal() {
             Self::write_safe(cfg, tau);
             // The tracking inputs are not used (the integrator is left alone), but a non-finite
@@ -288,7 +335,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> ClosedChain<P, M, NA> {
             tracking,
         );
         Self::output(ts.status | st, cfg, tau, || {
-            Self::control_tick(&ts, &tau_p, &tau_f)
+            Self::control_tick(ts, &tau_p, &tau_f)
         })
     }
 }

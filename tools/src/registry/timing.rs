@@ -9,7 +9,7 @@
 use coopdyn_runtime::arm::Arm;
 use coopdyn_runtime::closed_chain::flat::segment;
 use coopdyn_runtime::closed_chain::{
-    ArmAt, ArmSet, ArmState, ClosedChain as Cc, Flat, KernelVisitor, Pair, TrackingState,
+    ArmAt, ArmSet, ArmState, ClosedChain as Cc, Flat, KernelVisitor, Pair, TickState, TrackingState,
 };
 use std::hint::black_box;
 
@@ -278,6 +278,8 @@ pub(super) fn time_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
 pub struct PartScratch<P: Pair<M, NA>, const M: usize, const NA: usize> {
     pub tau: P::Joints,
     pub tracking: TrackingState<P::Eps>,
+    /// The tick's state, kept from call to call as a firmware loop keeps it (`tick_in`).
+    pub tick: TickState<P, M, NA>,
 }
 
 impl<P: Pair<M, NA>, const M: usize, const NA: usize> Default for PartScratch<P, M, NA> {
@@ -285,6 +287,7 @@ impl<P: Pair<M, NA>, const M: usize, const NA: usize> Default for PartScratch<P,
         PartScratch {
             tau: P::Joints::ZERO,
             tracking: TrackingState::default(),
+            tick: TickState::EMPTY,
         }
     }
 }
@@ -332,7 +335,15 @@ pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
             black_box(&C::<P, M, NA>::control_paper(&mx, &s.tau_p, &s.tau_f));
         }
         TimedPart::Tick => {
-            let st = C::<P, M, NA>::tick(&s.q, &s.qd, &s.tau_p, &s.tau_f, &cfg, &mut scratch.tau);
+            let st = C::<P, M, NA>::tick_in(
+                &s.q,
+                &s.qd,
+                &s.tau_p,
+                &s.tau_f,
+                &cfg,
+                &mut scratch.tau,
+                &mut scratch.tick,
+            );
             let _ = black_box((st, &scratch.tau));
         }
         TimedPart::ImpedanceTick => {
@@ -348,7 +359,7 @@ pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
             let _ = black_box((st, &scratch.tau));
         }
         TimedPart::TrackTick => {
-            let st = C::<P, M, NA>::track_tick(
+            let st = C::<P, M, NA>::track_tick_in(
                 &s.q,
                 &s.qd,
                 &s.reference,
@@ -359,6 +370,7 @@ pub fn call_tick_part<P: Pair<M, NA>, const M: usize, const NA: usize>(
                 &mut scratch.tracking,
                 &cfg,
                 &mut scratch.tau,
+                &mut scratch.tick,
             );
             let _ = black_box((st, &scratch.tau));
         }
@@ -375,8 +387,9 @@ pub(super) fn tick_latencies<P: Pair<M, NA>, const M: usize, const NA: usize>(
     let gains = bench_gains::<M>();
     let mut ts = TrackingState::default();
     let mut tau = P::Joints::ZERO;
+    let mut state = TickState::EMPTY;
     let mut tick = |s: &TickInputs<P, M, NA>, tau: &mut P::Joints| {
-        Cc::<P, M, NA>::track_tick(
+        Cc::<P, M, NA>::track_tick_in(
             black_box(&s.q),
             black_box(&s.qd),
             black_box(&s.reference),
@@ -387,6 +400,7 @@ pub(super) fn tick_latencies<P: Pair<M, NA>, const M: usize, const NA: usize>(
             &mut ts,
             &BENCH_CONFIG,
             tau,
+            &mut state,
         )
     };
     for s in ring.iter().cycle().take(ring.len().max(1000)) {

@@ -284,8 +284,29 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         f_b: &mut SVector<f64, M>,
     ) -> Status {
         let mut ts = MovingTickState::EMPTY;
-        Self::tick_state_in(q, qd, base, kind, cfg, &mut ts);
-        let ts = &ts;
+        Self::tick_in(
+            q, qd, base, kind, tau_p, tau_f, base_acc, cfg, tau, f_b, &mut ts,
+        )
+    }
+
+    /// [`Self::tick`] with the tick's state in `ts`, kept by the caller from tick to tick (as
+    /// [`ClosedChain::tick_in`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn tick_in(
+        q: &P::Joints,
+        qd: &P::Joints,
+        base: &super::BaseState<M>,
+        kind: BaseKind,
+        tau_p: &P::Nu,
+        tau_f: &P::Eps,
+        base_acc: &SVector<f64, M>,
+        cfg: &Config,
+        tau: &mut P::Joints,
+        f_b: &mut SVector<f64, M>,
+        ts: &mut MovingTickState<P, M, NA>,
+    ) -> Status {
+        Self::tick_state_in(q, qd, base, kind, cfg, ts);
+        let ts = &*ts;
         let mut status = ts.tick.status | ClosedChain::<P, M, NA>::command_status(tau_p, tau_f);
         if !all_finite(&[base_acc.as_slice()]) && kind == BaseKind::FreeFlying {
             status |= Status::NON_FINITE_INPUT | Status::FATAL;

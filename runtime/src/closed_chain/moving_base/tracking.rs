@@ -44,10 +44,48 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> MovingChain<P, M, NA
         tau: &mut P::Joints,
         f_b: &mut SVector<f64, M>,
     ) -> Status {
-        type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
         let mut ts = MovingTickState::EMPTY;
-        Self::tick_state_in(q, qd, base, kind, cfg, &mut ts);
-        let ts = &ts;
+        Self::track_tick_in(
+            q,
+            qd,
+            base,
+            kind,
+            reference,
+            base_command,
+            eps_desired,
+            gains,
+            dt,
+            tracking,
+            cfg,
+            tau,
+            f_b,
+            &mut ts,
+        )
+    }
+
+    /// [`Self::track_tick`] with the tick's state in `ts`, the caller's memory kept from tick to
+    /// tick (as [`ClosedChain::tick_in`]): every field is overwritten, nothing of the previous
+    /// tick is read.
+    #[allow(clippy::too_many_arguments)]
+    pub fn track_tick_in(
+        q: &P::Joints,
+        qd: &P::Joints,
+        base: &BaseState<M>,
+        kind: BaseKind,
+        reference: &ObjectReference<M>,
+        base_command: &BaseCommand<M>,
+        eps_desired: &P::Eps,
+        gains: &Gains<M>,
+        dt: f64,
+        tracking: &mut TrackingState<P::Eps>,
+        cfg: &Config,
+        tau: &mut P::Joints,
+        f_b: &mut SVector<f64, M>,
+        ts: &mut MovingTickState<P, M, NA>,
+    ) -> Status {
+        type Cc<P, const M: usize, const NA: usize> = ClosedChain<P, M, NA>;
+        Self::tick_state_in(q, qd, base, kind, cfg, ts);
+        let ts = &*ts;
         *f_b = SVector::zeros();
         let base_finite = kind != BaseKind::FreeFlying
             || inputs_finite(

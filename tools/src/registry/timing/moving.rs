@@ -7,7 +7,7 @@
 use super::inputs::{BENCH_CONFIG, BENCH_DT, TickInputs, bench_gains};
 use super::run;
 use coopdyn_runtime::closed_chain::moving_base::{
-    BaseCommand, BaseKind, BaseState, MovingChain, MovingPair,
+    BaseCommand, BaseKind, BaseState, MovingChain, MovingPair, MovingTickState,
 };
 use coopdyn_runtime::closed_chain::{Flat, Gains, ObjectReference, TrackingState};
 use nalgebra::SVector;
@@ -84,6 +84,8 @@ pub struct MovingScratch<P: MovingPair<M, NA>, const M: usize, const NA: usize> 
     pub tau: P::Joints,
     pub f_b: SVector<f64, M>,
     pub tracking: TrackingState<P::Eps>,
+    /// The tick's state, kept from call to call as a firmware loop keeps it (`track_tick_in`).
+    pub tick: MovingTickState<P, M, NA>,
 }
 
 impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> Default for MovingScratch<P, M, NA> {
@@ -92,11 +94,12 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> Default for MovingSc
             tau: P::Joints::ZERO,
             f_b: SVector::zeros(),
             tracking: TrackingState::default(),
+            tick: MovingTickState::EMPTY,
         }
     }
 }
 
-/// One `MovingChain::track_tick` on the ring entry `s` with the base moving as `kind`.
+/// One `MovingChain::track_tick_in` (the tick's state kept in `scratch`) on the ring entry `s` with the base moving as `kind`.
 #[inline(always)]
 pub fn moving_track_tick<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
     b: &MovingBench<M>,
@@ -104,7 +107,7 @@ pub fn moving_track_tick<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
     s: &TickInputs<P, M, NA>,
     scratch: &mut MovingScratch<P, M, NA>,
 ) -> coopdyn_runtime::closed_chain::Status {
-    MovingChain::<P, M, NA>::track_tick(
+    MovingChain::<P, M, NA>::track_tick_in(
         black_box(&s.q),
         black_box(&s.qd),
         black_box(&b.base),
@@ -118,6 +121,7 @@ pub fn moving_track_tick<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
         &BENCH_CONFIG,
         &mut scratch.tau,
         &mut scratch.f_b,
+        &mut scratch.tick,
     )
 }
 
