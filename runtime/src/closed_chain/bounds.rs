@@ -7,17 +7,22 @@ use crate::model::JointModel;
 
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
-/// Every entry of every slice is finite (no NaN, no ±∞): one OR-reduction over the exponent
-/// bits, no branch per entry.
+/// Every entry of every slice is finite (no NaN, no ±∞): one OR-reduction, no branch or
+/// comparison per entry. An entry's exponent field plus one carries into the sign bit exactly when
+/// the field is all ones (`0x7ff`), so the sign bit of the OR of `(bits & EXPONENT) + 2⁵²` over all
+/// entries is set when one of them is not finite; integer OR and add vectorise (two entries per
+/// SSE2 instruction), where a compare-and-set per entry does not.
 #[inline]
 pub fn all_finite(slices: &[&[f64]]) -> bool {
-    let mut bad = false;
+    const EXPONENT_ONE: u64 = 1 << 52;
+    const SIGN: u64 = 1 << 63;
+    let mut carry = 0u64;
     for s in slices {
         for x in s.iter() {
-            bad |= x.to_bits() & EXPONENT == EXPONENT;
+            carry |= (x.to_bits() & EXPONENT) + EXPONENT_ONE;
         }
     }
-    !bad
+    carry & SIGN == 0
 }
 
 /// Position and effort limits of one arm's `N` joints.
@@ -113,6 +118,47 @@ mod tests {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
             assert!(!all_finite(&[&[1.0, 2.0], &[3.0, bad]]));
             assert!(!all_finite(&[&[bad]]));
+        }
+    }
+
+    /// Against `f64::is_finite` on every exponent field (both signs, mantissas zero, one, all ones
+    /// and random bits) alone and among finite entries, and on random bit patterns in slices of
+    /// random lengths.
+    #[test]
+    fn finiteness_is_is_finite_on_every_exponent() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut bits = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for exponent in 0..=0x7ffu64 {
+            for sign in [0, 1u64 << 63] {
+                for mantissa in [0, 1, (1 << 52) - 1, bits() & ((1 << 52) - 1)] {
+                    let x = f64::from_bits(sign | exponent << 52 | mantissa);
+                    assert_eq!(all_finite(&[&[x]]), x.is_finite(), "{x:e}");
+                    let among = [1.0, -2.5, x, 3.0, 0.0];
+                    assert_eq!(all_finite(&[&among[..2], &among[2..]]), x.is_finite());
+                }
+            }
+        }
+        for _ in 0..20_000 {
+            let len = (bits() % 9) as usize;
+            let v: [f64; 8] = core::array::from_fn(|_| {
+                let b = bits();
+                // Mostly finite entries, so that both answers occur.
+                if b % 16 == 0 {
+                    f64::from_bits(b)
+                } else {
+                    f64::from_bits(b & !(1 << 62))
+                }
+            });
+            let split = len / 2;
+            assert_eq!(
+                all_finite(&[&v[..split], &v[split..len]]),
+                v[..len].iter().all(|x| x.is_finite())
+            );
         }
     }
 

@@ -61,7 +61,21 @@ impl<const N: usize> Flat for SVector<f64, N> {
 /// shows up as a non-finite value, never as a panic).
 #[inline(always)]
 pub fn segment<const N: usize>(v: &[f64], offset: usize) -> [f64; N] {
-    core::array::from_fn(|i| v.get(offset + i).copied().unwrap_or(f64::NAN))
+    // One bounds check and a block copy when the entries are there (the common case).
+    match offset
+        .checked_add(N)
+        .and_then(|end| v.get(offset..end))
+        .and_then(|s| <[f64; N]>::try_from(s).ok())
+    {
+        Some(entries) => entries,
+        None => core::array::from_fn(|i| {
+            offset
+                .checked_add(i)
+                .and_then(|k| v.get(k))
+                .copied()
+                .unwrap_or(f64::NAN)
+        }),
+    }
 }
 
 /// The entries of `v` from `offset` on, at most `len` of them.
@@ -83,4 +97,24 @@ pub fn sub_mut(v: &mut [f64], offset: usize, len: usize) -> &mut [f64] {
 #[inline(always)]
 pub fn task_vec<const M: usize>(v: &[f64], offset: usize) -> SVector<f64, M> {
     SVector::from_fn(|i, _| v.get(offset + i).copied().unwrap_or(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::segment;
+
+    /// In range: the entries themselves; running past the end (or an offset that overflows): the
+    /// entries there, NaN for the rest.
+    #[test]
+    fn segment_copies_or_pads_with_nan() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(segment::<3>(&v, 0), [1.0, 2.0, 3.0]);
+        assert_eq!(segment::<3>(&v, 2), [3.0, 4.0, 5.0]);
+        assert_eq!(segment::<0>(&v, 5), [0.0; 0]);
+        let tail = segment::<3>(&v, 3);
+        assert_eq!(&tail[..2], &[4.0, 5.0]);
+        assert!(tail[2].is_nan());
+        assert!(segment::<2>(&v, 7).iter().all(|x| x.is_nan()));
+        assert!(segment::<2>(&v, usize::MAX).iter().all(|x| x.is_nan()));
+    }
 }
