@@ -38,7 +38,7 @@ pub fn arm_impls(
     // `Arm::inverse_dynamics_x2` forwarding to `call` (the chain's lanes or shared root dynamics).
     let id_x2 = |call: TokenStream| {
         quote! {
-            #[inline]
+            #[inline(always)]
             fn inverse_dynamics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], t: [&::coopdyn_runtime::arm::Trig<#dof>; 2], qd: [&[f64; #dof]; 2], qdd: [&[f64; #dof]; 2]) -> [[f64; #dof]; 2] {
                 #call
             }
@@ -47,7 +47,7 @@ pub fn arm_impls(
     let lane_fns = lanes.then(|| {
         let id = id_x2(quote!(::coopdyn_runtime::lanes::inverse_dynamics_x2::<Self, B, #dof>(q, t, qd, qdd, super::#cm::inverse_dynamics_trig_x2)));
         quote! {
-            #[inline]
+            #[inline(always)]
             fn tip_kinematics_x2<B: ::coopdyn_runtime::arm::Arm<#dof>>(q: [&[f64; #dof]; 2], qd: [&[f64; #dof]; 2]) -> [(::coopdyn_runtime::arm::Trig<#dof>, ::coopdyn_runtime::arm::TipKinematics<#dof>); 2] {
                 ::coopdyn_runtime::lanes::tip_kinematics_x2::<Self, B, #dof>(q, qd, super::#cm::tip_kinematics_trig_x2)
             }
@@ -104,7 +104,7 @@ pub fn arm_impls(
                 let (sin, cos) = joint_trig(q);
                 ::coopdyn_runtime::arm::Trig { sin, cos }
             }
-            #[inline]
+            #[inline(always)]
             fn tip_kinematics_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> ::coopdyn_runtime::arm::TipKinematics<#dof> {
                 let (p, rot, jacobian, jacobian_dot_qd) = tip_kinematics_trig(q, &t.sin, &t.cos, qd);
                 ::coopdyn_runtime::arm::TipKinematics { p, rot, jacobian, jacobian_dot_qd }
@@ -117,12 +117,12 @@ pub fn arm_impls(
             fn bias_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof]) -> [f64; #dof] {
                 bias_trig(q, &t.sin, &t.cos, qd)
             }
-            #[inline]
+            #[inline(always)]
             fn inverse_dynamics_trig(q: &[f64; #dof], t: &::coopdyn_runtime::arm::Trig<#dof>, qd: &[f64; #dof], qdd: &[f64; #dof]) -> [f64; #dof] {
                 inverse_dynamics_trig(q, &t.sin, &t.cos, qd, qdd)
             }
             const CHAIN: u64 = super::#cm::CHAIN;
-            #[inline]
+            #[inline(always)]
             fn mount_tip_kinematics(kin: &mut ::coopdyn_runtime::arm::TipKinematics<#dof>) {
                 #mount_kin
             }
