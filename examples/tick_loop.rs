@@ -1,6 +1,6 @@
-//! `track_tick` of one compiled-in pair in a plain loop, for instruction counts and profilers
-//! (`scripts/tick_instructions.sh` runs it under callgrind twice and prints instructions per tick:
-//! deterministic, unlike wall time on a shared machine).
+//! `track_tick_in` (its state kept from tick to tick) of one compiled-in pair in a plain loop, for
+//! instruction counts and profilers (`scripts/tick_instructions.sh` runs it under callgrind twice
+//! and prints instructions per tick: deterministic, unlike wall time on a shared machine).
 //!
 //! `cargo run --release --features all-pairs --example tick_loop -- PAIR TICKS [VIA]`
 //! (environment: `STATES`, closure-consistent states cycled through, default 64; `SEED`, default
