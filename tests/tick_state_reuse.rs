@@ -94,6 +94,8 @@ fn check<P: Pair<M, NA>, const M: usize, const NA: usize>() {
     let g = gains::<M>();
     let mut ts = Cc::<P, M, NA>::tick_state(&P::Joints::ZERO, &P::Joints::ZERO, &Config::DEFAULT);
     let mut kept = TickState::EMPTY;
+    // Ticks that ran the control law (not the safe output): the comparisons must cover them.
+    let mut controlled = 0;
     for (k, (q, qd)) in states::<P, M, NA>(&mut rng, 300).iter().enumerate() {
         let cfg = &CONFIGS[k % CONFIGS.len()];
         let fresh = Cc::<P, M, NA>::tick_state(q, qd, cfg);
@@ -158,7 +160,13 @@ fn check<P: Pair<M, NA>, const M: usize, const NA: usize>() {
             (st_in, bits(&tau_in), bits(&tr_in.eps_integral)),
             "{name}: track_tick_in, state {k}"
         );
+        controlled += usize::from(!st.is_fatal());
     }
+    eprintln!("{name}: {controlled} of 300 tracking ticks ran the control law");
+    assert!(
+        controlled >= 100,
+        "{name}: only {controlled} of 300 ticks ran the control law"
+    );
 }
 
 macro_rules! pair {
@@ -187,6 +195,7 @@ fn check_moving<P: MovingPair<M, NA>, const M: usize, const NA: usize>() {
     let name = P::MODEL.name;
     let g = gains::<M>();
     let mut kept = MovingTickState::EMPTY;
+    let mut controlled = 0;
     for (k, (q, qd)) in states::<P, M, NA>(&mut rng, 200).iter().enumerate() {
         let cfg = &CONFIGS[k % CONFIGS.len()];
         let kind = kinds[(k / CONFIGS.len()) % kinds.len()];
@@ -213,15 +222,14 @@ fn check_moving<P: MovingPair<M, NA>, const M: usize, const NA: usize>() {
             &mut f_b_in,
             &mut kept,
         );
-        let fb_bits = |f: &SVector<f64, M>| f.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(
-            (st, bits(&tau), fb_bits(&f_b)),
-            (st_in, bits(&tau_in), fb_bits(&f_b_in)),
+            (st, bits(&tau), bits(&f_b)),
+            (st_in, bits(&tau_in), bits(&f_b_in)),
             "{name}: moving tick_in, state {k} ({kind:?})"
         );
         assert_eq!(
-            format!("{:?}", kept.tick),
-            format!("{:?}", fresh.tick),
+            format!("{:?} {:?} {:?}", kept.tick, kept.base, kept.kind),
+            format!("{:?} {:?} {:?}", fresh.tick, fresh.base, fresh.kind),
             "{name}: moving tick_in state {k} ({kind:?})"
         );
         let r = reference_near::<M>(fresh.tick.object.p_o, fresh.tick.object.rot_o, &mut rng);
@@ -251,16 +259,22 @@ fn check_moving<P: MovingPair<M, NA>, const M: usize, const NA: usize>() {
             &mut kept,
         );
         assert_eq!(
-            (st, bits(&tau), fb_bits(&f_b), bits(&tr.eps_integral)),
+            (st, bits(&tau), bits(&f_b), bits(&tr.eps_integral)),
             (
                 st_in,
                 bits(&tau_in),
-                fb_bits(&f_b_in),
+                bits(&f_b_in),
                 bits(&tr_in.eps_integral)
             ),
             "{name}: moving track_tick_in, state {k} ({kind:?})"
         );
+        controlled += usize::from(!st.is_fatal());
     }
+    eprintln!("{name}: {controlled} of 200 moving tracking ticks ran the control law");
+    assert!(
+        controlled >= 60,
+        "{name}: only {controlled} of 200 ticks ran the control law"
+    );
 }
 
 macro_rules! moving_pair {

@@ -68,14 +68,14 @@ pub fn segment<const N: usize>(v: &[f64], offset: usize) -> [f64; N] {
         .and_then(|s| <[f64; N]>::try_from(s).ok())
     {
         Some(entries) => entries,
-        None => core::array::from_fn(|i| {
-            offset
-                .checked_add(i)
-                .and_then(|k| v.get(k))
-                .copied()
-                .unwrap_or(f64::NAN)
-        }),
+        None => core::array::from_fn(|i| entry(v, offset, i).unwrap_or(f64::NAN)),
     }
+}
+
+/// Entry `offset + i` of `v`, if there is one (`None` also when the index overflows).
+#[inline(always)]
+fn entry(v: &[f64], offset: usize, i: usize) -> Option<f64> {
+    offset.checked_add(i).and_then(|k| v.get(k)).copied()
 }
 
 /// The entries of `v` from `offset` on, at most `len` of them.
@@ -96,12 +96,12 @@ pub fn sub_mut(v: &mut [f64], offset: usize, len: usize) -> &mut [f64] {
 /// An `M`-vector from `M` entries of `v` from `offset` on (0 beyond the end).
 #[inline(always)]
 pub fn task_vec<const M: usize>(v: &[f64], offset: usize) -> SVector<f64, M> {
-    SVector::from_fn(|i, _| v.get(offset + i).copied().unwrap_or(0.0))
+    SVector::from_fn(|i, _| entry(v, offset, i).unwrap_or(0.0))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::segment;
+    use super::{segment, task_vec};
 
     /// In range: the entries themselves; running past the end (or an offset that overflows): the
     /// entries there, NaN for the rest.
@@ -116,5 +116,13 @@ mod tests {
         assert!(tail[2].is_nan());
         assert!(segment::<2>(&v, 7).iter().all(|x| x.is_nan()));
         assert!(segment::<2>(&v, usize::MAX).iter().all(|x| x.is_nan()));
+    }
+
+    /// Zero past the end, also for an offset that overflows.
+    #[test]
+    fn task_vec_pads_with_zero() {
+        let v = [1.0, 2.0, 3.0];
+        assert_eq!(task_vec::<3>(&v, 1).as_slice(), &[2.0, 3.0, 0.0]);
+        assert_eq!(task_vec::<2>(&v, usize::MAX).as_slice(), &[0.0, 0.0]);
     }
 }

@@ -384,33 +384,15 @@ pub(super) fn tick_latencies<P: Pair<M, NA>, const M: usize, const NA: usize>(
     ring: &[TickInputs<P, M, NA>],
     iterations: usize,
 ) -> Vec<f64> {
-    let gains = bench_gains::<M>();
-    let mut ts = TrackingState::default();
-    let mut tau = P::Joints::ZERO;
-    let mut state = TickState::EMPTY;
-    let mut tick = |s: &TickInputs<P, M, NA>, tau: &mut P::Joints| {
-        Cc::<P, M, NA>::track_tick_in(
-            black_box(&s.q),
-            black_box(&s.qd),
-            black_box(&s.reference),
-            black_box(&s.eps_d),
-            Some(black_box(&s.eps_meas)),
-            &gains,
-            BENCH_DT,
-            &mut ts,
-            &BENCH_CONFIG,
-            tau,
-            &mut state,
-        )
-    };
+    let mut scratch = PartScratch::<P, M, NA>::default();
+    let mut tick = |s| call_tick_part(TimedPart::TrackTick, black_box(s), &mut scratch);
     for s in ring.iter().cycle().take(ring.len().max(1000)) {
-        let _ = black_box(tick(s, &mut tau));
+        tick(s);
     }
     let mut out = Vec::with_capacity(iterations);
     for s in ring.iter().cycle().take(iterations) {
         let t0 = Instant::now();
-        let st = tick(s, &mut tau);
-        let _ = black_box((st, &tau));
+        tick(s);
         out.push(t0.elapsed().as_nanos() as f64);
     }
     out

@@ -99,7 +99,8 @@ impl<P: MovingPair<M, NA>, const M: usize, const NA: usize> Default for MovingSc
     }
 }
 
-/// One `MovingChain::track_tick_in` (the tick's state kept in `scratch`) on the ring entry `s` with the base moving as `kind`.
+/// One `MovingChain::track_tick_in` (the tick's state kept in `scratch`) on the ring entry `s`
+/// with the base moving as `kind`.
 #[inline(always)]
 pub fn moving_track_tick<P: MovingPair<M, NA>, const M: usize, const NA: usize>(
     b: &MovingBench<M>,
